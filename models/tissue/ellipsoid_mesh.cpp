@@ -21,6 +21,71 @@ constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
 
 Vec3 point(const std::vector<double>& X, int n) { return Vec3(X[3 * n], X[3 * n + 1], X[3 * n + 2]); }
 
+// Quads of the six faces of the lattice box [0, box[0]] × [0, box[1]] × [0, box[2]], outward-oriented
+// (counter-clockwise seen from outside), as surface slots: `slotOf(idx)` maps a surface lattice
+// point (one index at 0 or box[A]) to its slot, creating it on first use (the slot order is the
+// order of first use, which fixes the node numbering).
+template <class SlotOf>
+std::vector<std::array<int, 4>> boxSurfaceQuads(const std::array<int, 3>& box, SlotOf&& slotOf) {
+  std::vector<std::array<int, 4>> quads;
+  for (int A = 0; A < 3; ++A) {
+    const int B = (A + 1) % 3, C = (A + 2) % 3;  // e_B × e_C = e_A
+    for (int sgn = -1; sgn <= 1; sgn += 2)
+      for (int p = 0; p < box[B]; ++p)
+        for (int qq = 0; qq < box[C]; ++qq) {
+          auto at = [&](int pp, int q2) {
+            std::array<int, 3> idx{};
+            idx[A] = sgn > 0 ? box[A] : 0;
+            idx[B] = pp;
+            idx[C] = q2;
+            return slotOf(idx);
+          };
+          const int s00 = at(p, qq), s10 = at(p + 1, qq), s11 = at(p + 1, qq + 1), s01 = at(p, qq + 1);
+          if (sgn > 0) quads.push_back({s00, s10, s11, s01});
+          else quads.push_back({s00, s01, s11, s10});
+        }
+  }
+  return quads;
+}
+
+// Nodes layer-major (layer l = 0 the core surface … L the skin), S surface slots per layer, at
+// x_G = R · positionE(l, s) + p (E frame → ground), and one hex per quad and layer (the quad's
+// nodes on layer l, then on layer l + 1). Fills out.nodes, core_nodes, skin_nodes, elements and
+// quality.
+template <class PositionE>
+void extrudeShell(fe::MeshBuilder& builder, int part, const EllipsoidShellSpec& spec,
+                  const std::vector<std::array<int, 4>>& quads, int S, int L, PositionE&& positionE,
+                  EllipsoidShellMesh& out) {
+  std::vector<double> X;  // local copy for the quality report
+  X.reserve(3 * S * (L + 1));
+  std::vector<int> node(S * (L + 1));
+  for (int l = 0; l <= L; ++l)
+    for (int s = 0; s < S; ++s) {
+      const Vec3 xG = spec.X_GE.R_GB * positionE(l, s) + spec.X_GE.p_GB;
+      node[l * S + s] = builder.addNode(xG.x(), xG.y(), xG.z());
+      X.insert(X.end(), {xG.x(), xG.y(), xG.z()});
+      out.nodes.push_back(node[l * S + s]);
+      if (l == 0) out.core_nodes.push_back(node[s]);
+      if (l == L) out.skin_nodes.push_back(node[l * S + s]);
+    }
+  std::vector<int> localConn;
+  localConn.reserve(quads.size() * L * 8);
+  std::vector<int> nodes(8);
+  for (int l = 0; l < L; ++l)
+    for (const auto& qd : quads) {
+      for (int c = 0; c < 4; ++c) {
+        localConn.push_back(l * S + qd[c]);
+        nodes[c] = node[l * S + qd[c]];
+      }
+      for (int c = 0; c < 4; ++c) {
+        localConn.push_back((l + 1) * S + qd[c]);
+        nodes[4 + c] = node[(l + 1) * S + qd[c]];
+      }
+      out.elements.push_back(builder.addElement(part, nodes));
+    }
+  out.quality = hexQuality(X, localConn);
+}
+
 }  // namespace
 
 HexQuality hexQuality(const std::vector<double>& X, const std::vector<int>& conn) {
@@ -114,59 +179,15 @@ EllipsoidShellMesh meshEllipsoidShell(fe::MeshBuilder& builder, int part,
     slot.emplace(idx, s);
     return s;
   };
-  // Quads of the six faces, outward-oriented (counter-clockwise seen from outside).
-  std::vector<std::array<int, 4>> quads;
-  for (int A = 0; A < 3; ++A) {
-    const int B = (A + 1) % 3, C = (A + 2) % 3;  // e_B × e_C = e_A
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      for (int p = 0; p < n[B]; ++p)
-        for (int qq = 0; qq < n[C]; ++qq) {
-          auto at = [&](int pp, int q2) {
-            std::array<int, 3> idx{};
-            idx[A] = sgn > 0 ? n[A] : 0;
-            idx[B] = pp;
-            idx[C] = q2;
-            return surfaceSlot(idx);
-          };
-          const int s00 = at(p, qq), s10 = at(p + 1, qq), s11 = at(p + 1, qq + 1), s01 = at(p, qq + 1);
-          if (sgn > 0) quads.push_back({s00, s10, s11, s01});
-          else quads.push_back({s00, s01, s11, s10});
-        }
-    }
-  }
+  const std::vector<std::array<int, 4>> quads = boxSurfaceQuads(n, surfaceSlot);
   const int S = static_cast<int>(dir.size());
-  // Nodes: layer-major, x_G = R (s_l a∘d) + p.
-  std::vector<double> X;  // local copy for the quality report
-  X.reserve(3 * S * (L + 1));
-  std::vector<int> node(S * (L + 1));
-  for (int l = 0; l <= L; ++l) {
-    const Vec3 al = c + (a - c) * (static_cast<double>(l) / L);
-    for (int s = 0; s < S; ++s) {
-      const Vec3 xE = al.cwiseProduct(dir[s]);
-      const Vec3 xG = spec.X_GE.R_GB * xE + spec.X_GE.p_GB;
-      node[l * S + s] = builder.addNode(xG.x(), xG.y(), xG.z());
-      X.insert(X.end(), {xG.x(), xG.y(), xG.z()});
-      out.nodes.push_back(node[l * S + s]);
-      if (l == 0) out.core_nodes.push_back(node[s]);
-      if (l == L) out.skin_nodes.push_back(node[l * S + s]);
-    }
-  }
-  std::vector<int> localConn;
-  localConn.reserve(quads.size() * L * 8);
-  for (int l = 0; l < L; ++l)
-    for (const auto& qd : quads) {
-      std::vector<int> nodes(8);
-      for (int k = 0; k < 4; ++k) {
-        localConn.push_back(l * S + qd[k]);
-        nodes[k] = node[l * S + qd[k]];
-      }
-      for (int k = 0; k < 4; ++k) {
-        localConn.push_back((l + 1) * S + qd[k]);
-        nodes[4 + k] = node[(l + 1) * S + qd[k]];
-      }
-      out.elements.push_back(builder.addElement(part, nodes));
-    }
-  out.quality = hexQuality(X, localConn);
+  // Nodes: layer-major, x_E = s_l a∘d, s_l a the semi-axes of layer l.
+  extrudeShell(builder, part, spec, quads, S, L,
+               [&](int l, int s) -> Vec3 {
+                 const Vec3 al = c + (a - c) * (static_cast<double>(l) / L);
+                 return al.cwiseProduct(dir[s]);
+               },
+               out);
   return out;
 }
 
@@ -254,56 +275,14 @@ EllipsoidShellMesh meshCapsuleShell(fe::MeshBuilder& builder, int part, const El
     slot.emplace(idx, sl);
     return sl;
   };
-  std::vector<std::array<int, 4>> quads;
-  for (int A = 0; A < 3; ++A) {
-    const int B = (A + 1) % 3, Cc = (A + 2) % 3;
-    for (int sgn = -1; sgn <= 1; sgn += 2)
-      for (int p = 0; p < box[B]; ++p)
-        for (int qq = 0; qq < box[Cc]; ++qq) {
-          auto at = [&](int pp, int q2) {
-            std::array<int, 3> idx{};
-            idx[A] = sgn > 0 ? box[A] : 0;
-            idx[B] = pp;
-            idx[Cc] = q2;
-            return surfaceSlot(idx);
-          };
-          const int s00 = at(p, qq), s10 = at(p + 1, qq), s11 = at(p + 1, qq + 1), s01 = at(p, qq + 1);
-          if (sgn > 0) quads.push_back({s00, s10, s11, s01});
-          else quads.push_back({s00, s01, s11, s10});
-        }
-  }
+  const std::vector<std::array<int, 4>> quads = boxSurfaceQuads(box, surfaceSlot);
   const int S = static_cast<int>(skinE.size());
-  std::vector<double> X;
-  X.reserve(3 * S * (L + 1));
-  std::vector<int> node(S * (L + 1));
-  for (int l = 0; l <= L; ++l) {
-    const double w = static_cast<double>(l) / L;
-    for (int s = 0; s < S; ++s) {
-      const Vec3 xE = coreE[s] + w * (skinE[s] - coreE[s]);
-      const Vec3 xG = spec.X_GE.R_GB * xE + spec.X_GE.p_GB;
-      node[l * S + s] = builder.addNode(xG.x(), xG.y(), xG.z());
-      X.insert(X.end(), {xG.x(), xG.y(), xG.z()});
-      out.nodes.push_back(node[l * S + s]);
-      if (l == 0) out.core_nodes.push_back(node[s]);
-      if (l == L) out.skin_nodes.push_back(node[l * S + s]);
-    }
-  }
-  std::vector<int> localConn;
-  localConn.reserve(quads.size() * L * 8);
-  for (int l = 0; l < L; ++l)
-    for (const auto& qd : quads) {
-      std::vector<int> nodes(8);
-      for (int c = 0; c < 4; ++c) {
-        localConn.push_back(l * S + qd[c]);
-        nodes[c] = node[l * S + qd[c]];
-      }
-      for (int c = 0; c < 4; ++c) {
-        localConn.push_back((l + 1) * S + qd[c]);
-        nodes[4 + c] = node[(l + 1) * S + qd[c]];
-      }
-      out.elements.push_back(builder.addElement(part, nodes));
-    }
-  out.quality = hexQuality(X, localConn);
+  extrudeShell(builder, part, spec, quads, S, L,
+               [&](int l, int s) -> Vec3 {
+                 const double w = static_cast<double>(l) / L;
+                 return coreE[s] + w * (skinE[s] - coreE[s]);
+               },
+               out);
   return out;
 }
 
