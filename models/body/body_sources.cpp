@@ -218,6 +218,8 @@ void buildThoraxSegment(BodyAssembly& a, const std::string& segment) {
   // BodyOptions::organ_wall_fit: fit the organs inside the real inner wall (models/organs
   // InnerWall) instead of models/organs' landmark envelope (see the option for why not yet default).
   if (o.organ_wall_fit) oo.wall = &th;
+  oo.heart_wall_layers = o.organ_heart_wall_layers;
+  oo.heart_blood = o.organ_heart_blood;
   const OrgansMesh organs = buildOrgans(a.mesh(), anatomy, oo);
   for (const auto& [name, index] : organs.part) a.adoptPart(index, name, segment, carrier);
   for (const auto& t : organs.spine_ties) a.tie(t.name, vertebraLinkName(t.vertebra), t.nodes);

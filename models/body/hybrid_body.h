@@ -117,6 +117,13 @@ struct BodyOptions {
   /// ran 20 ms of free fall quietly with it (measured with costa-quiet-run). An option, not the
   /// default, until the impact cases have been run with it.
   double organ_glue_max_gap_m = 0;
+  /// Myocardium layers through the heart wall (models/organs OrganOptions::heart_wall_layers):
+  /// 0 = the resolution's default (coarse 1, standard 2), 1..8. An option for the organ-contact
+  /// impacts (models/organs/README.md, "Impacts with the organ contacts"); default unchanged.
+  int organ_heart_wall_layers = 0;
+  /// The heart's blood (models/organs OrganOptions::heart_blood): "solid" (heart_blood hexes,
+  /// the default) or "fluid_cavity" (a closed-volume fluid on the myocardium's inner surface).
+  std::string organ_heart_blood = "solid";
   /// Builders replacing the default one of a segment (tests; alternative meshes).
   std::map<std::string, SegmentBuilder> builders;
 };

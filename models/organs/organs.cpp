@@ -704,7 +704,16 @@ CavityEnvelope envelopeInsideWall(const InnerWall& wall, const CavityEnvelope& l
 OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const OrganOptions& o,
                          const CavityEnvelope& envelope, double dia_inset_m) {
   const bool thesis = o.cavity == "thesis";
-  const Resolution res = resolutionOf(o.resolution);
+  Resolution res = resolutionOf(o.resolution);
+  if (o.heart_wall_layers != 0) {
+    if (o.heart_wall_layers < 1 || o.heart_wall_layers > 8)
+      throw InputError("organs: heart_wall_layers " + std::to_string(o.heart_wall_layers) +
+                       ": expected 0 (the resolution's default) or 1..8");
+    res.heart_layers = o.heart_wall_layers;
+  }
+  if (o.heart_blood != "solid" && o.heart_blood != "fluid_cavity")
+    throw InputError("organs: heart_blood '" + o.heart_blood + "': expected solid or fluid_cavity");
+  const bool fluid_heart = o.heart_blood == "fluid_cavity";
   const double gap = thesis ? o.thesis_gap_m : o.filled_gap_m;
 
   OrgansMesh out;
@@ -1021,7 +1030,8 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
     throw InputError("organs: heart_element '" + o.heart_element + "': expected hex8_sri or hex8_1pt");
   const int p_heart = addSolidPart(builder, out, "heart", cards.heart,
                                    o.heart_element == "hex8_sri" ? sri : fe::ElementType::kHex8OnePoint);
-  const int p_heart_blood = addSolidPart(builder, out, "heart_blood", cards.heart_blood, sri);
+  // With the fluid cavity there is no heart_blood part (the cavity carries the blood).
+  const int p_heart_blood = fluid_heart ? -1 : addSolidPart(builder, out, "heart_blood", cards.heart_blood, sri);
   const int p_lung_l = addSolidPart(builder, out, "left_lung", cards.lung);
   const int p_lung_r = addSolidPart(builder, out, "right_lung", cards.lung);
   const int p_aorta_blood = addSolidPart(builder, out, "aorta_blood", cards.blood, sri);
@@ -1059,7 +1069,9 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
   // chosen by measuring the least scaled Jacobian, 0.50 coarse / 0.52 standard for these
   // semi-axes, against 0.39 for a flat cube).
   {
-    const int nc = res.heart_n, Lb = kHeartBloodLayers, Lm = res.heart_layers;
+    // With the fluid cavity (OrganOptions::heart_blood) no core block and no blood layers:
+    // layer 0 is the blood–myocardium interface (the sphere of radius f) itself.
+    const int nc = res.heart_n, Lb = fluid_heart ? 0 : kHeartBloodLayers, Lm = res.heart_layers;
     const double rc = 0.6, beta = 0.6;
     // Core scale f: the myocardium (outer Lm layers) gets 0.33 kg of tissue at 1050 kg/m³
     // [ICRP] — the heart wall's volume 3.1e-4 m³ — a calibration of f, not a check.
@@ -1073,7 +1085,7 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
     // layer l = 0 (core face) .. Lb (interface, radius f) .. Lb + Lm (surface)
     auto shellUnit = [&](const Vector3d& g, int l, double f) {
       const Vector3d d = cubedSphereDirection(g);
-      if (l <= Lb) {
+      if (l <= Lb && Lb > 0) {
         const double t = double(l) / Lb;
         return Vector3d((1 - t) * coreUnit(g, f) + t * f * d);
       }
@@ -1125,8 +1137,8 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
     // Nodes: core grid (i, j, k) ∈ [0, nc]³; shell nodes for layers 1..Lb+Lm keyed by their
     // core-surface node (shared between neighbouring faces along the core's edges).
     auto coreKey = [&](int i, int j, int k) { return (k * (nc + 1) + j) * (nc + 1) + i; };
-    std::vector<int> core((nc + 1) * (nc + 1) * (nc + 1));
-    for (int k = 0; k <= nc; ++k)
+    std::vector<int> core((nc + 1) * (nc + 1) * (nc + 1), -1);
+    for (int k = 0; k <= nc && !fluid_heart; ++k)
       for (int j = 0; j <= nc; ++j)
         for (int i = 0; i <= nc; ++i)
           core[coreKey(i, j, k)] = em.node(toG(coreUnit(Vector3d(gOf(i), gOf(j), gOf(k)), f)));
@@ -1137,21 +1149,21 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
     };
     auto shellNode = [&](const Vector3d& g, int l) {
       const int key = keyOfG(g);
-      if (l == 0) return core[key];
+      if (l == 0 && !fluid_heart) return core[key];
       auto it = shell.find({key, l});
       if (it != shell.end()) return it->second;
       const int id = em.node(toG(shellUnit(g, l, f)));
       shell[{key, l}] = id;
       return id;
     };
-    for (int l = 1; l <= Lb + Lm; ++l)
+    for (int l = fluid_heart ? 0 : 1; l <= Lb + Lm; ++l)
       for (int ax = 0; ax < 3; ++ax)
         for (int sg : {-1, 1})
           for (int p = 0; p <= nc; ++p)
             for (int q = 0; q <= nc; ++q) shellNode(faceG(ax, sg, p, q), l);
     // Blood: the core block, then the blood layers of the shells; then the myocardium (so the
     // heart part's element order is the loop order of the fibres below).
-    for (int k = 0; k < nc; ++k)
+    for (int k = 0; k < nc && !fluid_heart; ++k)
       for (int j = 0; j < nc; ++j)
         for (int i = 0; i < nc; ++i)
           addHex(em, p_heart_blood, "heart_blood", cards.rho_blood,
@@ -1185,8 +1197,43 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
                 out.heart_fibres.push_back((std::cos(alpha) * circ + std::sin(alpha) * d).normalized());
               }
     };
-    shellCells(0, Lb, p_heart_blood, "heart_blood", cards.rho_blood, false);
+    if (!fluid_heart) shellCells(0, Lb, p_heart_blood, "heart_blood", cards.rho_blood, false);
     shellCells(Lb, Lb + Lm, p_heart, "heart", cards.rho_heart, true);
+    if (fluid_heart) {
+      // The cavity: the myocardium's inner faces (layer 0 = the interface), 6 nc² quads,
+      // ordered so the right-hand normal points away from the heart centre, i.e. OUT of the
+      // fluid (into the myocardium). V0 by the divergence theorem over the closed surface,
+      // V = Σ_faces (1/3) ∫ x·n dA, each quad split at its centroid into 4 triangles
+      // (V_tri = (1/6) (c × a)·b for the triangle (c, a, b) ... the signed tetrahedron with
+      // the origin) — the same split the solver's cavity uses (plan.md "Interfaces").
+      OrganFluidCavity cav;
+      cav.name = "heart_blood";
+      cav.density_kg_m3 = cards.rho_blood;
+      cav.bulk_modulus_Pa = o.blood_bulk_modulus_Pa;
+      const Vector3d origin = heart.c;
+      for (int ax = 0; ax < 3; ++ax)
+        for (int sg : {-1, 1})
+          for (int p = 0; p < nc; ++p)
+            for (int q = 0; q < nc; ++q) {
+              const Vector3d g[4] = {faceG(ax, sg, p, q), faceG(ax, sg, p + 1, q), faceG(ax, sg, p + 1, q + 1),
+                                     faceG(ax, sg, p, q + 1)};
+              std::array<int, 4> n{shellNode(g[0], 0), shellNode(g[1], 0), shellNode(g[2], 0), shellNode(g[3], 0)};
+              Vector3d x[4], c = Vector3d::Zero();
+              for (int k = 0; k < 4; ++k) {
+                x[k] = em.at(n[k]) - origin;
+                c += 0.25 * x[k];
+              }
+              const Vector3d normal = (x[2] - x[0]).cross(x[3] - x[1]);
+              if (normal.dot(c) < 0) {
+                std::swap(n[1], n[3]);
+                std::swap(x[1], x[3]);
+              }
+              for (int k = 0; k < 4; ++k) cav.volume_m3 += c.cross(x[k]).dot(x[(k + 1) % 4]) / 6.0;
+              cav.faces.insert(cav.faces.end(), n.begin(), n.end());
+            }
+      if (!(cav.volume_m3 > 0)) throw InputError("organs: the heart's fluid cavity has no positive volume");
+      out.fluid_cavities.push_back(std::move(cav));
+    }
     // Heart nodes: outer surface and the inferior ones (for the diaphragm ligaments).
     std::vector<int> outer, inferior;
     double zmin = std::numeric_limits<double>::infinity();
@@ -1552,8 +1599,14 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
     out.organ_mass["heart"] = {m, 0.33, "ICRP 89 (2002) reference male heart wall (tissue without blood)", n};
   }
   {
-    auto [m, n] = mass({"heart_blood"});
-    out.organ_mass["heart_blood"] = {m, 0, "", n};
+    if (fluid_heart) {
+      // No part: the fluid cavity's ρ V0 (lumped onto its face nodes by the solver's mesh).
+      const OrganFluidCavity& c = out.fluid_cavities.at(0);
+      out.organ_mass["heart_blood"] = {c.density_kg_m3 * c.volume_m3, 0, "fluid cavity rho*V0", {}};
+    } else {
+      auto [m, n] = mass({"heart_blood"});
+      out.organ_mass["heart_blood"] = {m, 0, "", n};
+    }
   }
   {
     auto [m, n] = mass({"left_lung", "right_lung"});

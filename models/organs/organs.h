@@ -92,6 +92,17 @@ struct OrganOptions {
   /// Element of the heart's myocardium: "hex8_sri" (selective-reduced, no hourglass modes; the
   /// default) or "hex8_1pt" (one point, the part's default viscous hourglass control).
   std::string heart_element = "hex8_sri";
+  /// Myocardium cell layers through the heart wall (the O-grid's radial shells between the
+  /// blood–myocardium interface and the epicardium, equal thickness in the unit ball).
+  /// 0 = the resolution's default (coarse 1, standard 2); 1..8 otherwise (InputError). At
+  /// coarse resolution one layer is a 16–30 mm cell over 5–9 mm blood cells; 3 layers make the
+  /// wall cells 5–10 mm thick (models/organs/README.md, "Impacts with the organ contacts").
+  int heart_wall_layers = 0;
+  /// The blood inside the heart: "solid" (the default: heart_blood hexes of the blood-like
+  /// elastic solid, the thesis's "chambers filled with linear elastic fluid") or "fluid_cavity"
+  /// (no blood elements: a closed-volume fluid, deformable/ FluidCavity, uniform pressure
+  /// p(V) on the myocardium's inner surface; its mass ρ_blood V0 lumped onto that surface).
+  std::string heart_blood = "solid";
 };
 
 /// Nodes to tie to a spine body (a vertebra of Anatomy::vertebra_names).
@@ -119,6 +130,17 @@ struct OrganContact {
   int other_part = -1;
 };
 
+/// A closed-volume fluid of the organs (OrganOptions::heart_blood = "fluid_cavity"): the
+/// myocardium's inner faces, added to the builder as a deformable/ FluidCavity.
+struct OrganFluidCavity {
+  std::string name;            ///< e.g. "heart_blood"
+  std::vector<int> faces;      ///< 4 builder node indices per quad, right-hand normal OUT of the fluid
+  double density_kg_m3 = 0;    ///< ρ of the fluid
+  double bulk_modulus_Pa = 0;  ///< K of the fluid
+  double volume_m3 = 0;        ///< V0, the enclosed reference volume (divergence theorem)
+  int cavity = -1;             ///< index in the built Mesh's fluid cavities
+};
+
 struct OrganMass {
   double model_kg = 0;        ///< this model (parts listed in `parts`)
   double literature_kg = 0;   ///< reference value (0: none)
@@ -134,6 +156,7 @@ struct OrgansMesh {
   std::vector<OrganSpineTie> spine_ties;
   std::vector<OrganGlue> glues;
   std::vector<OrganContact> contacts;
+  std::vector<OrganFluidCavity> fluid_cavities;       ///< heart_blood = "fluid_cavity" only
   std::vector<int> nodes;                             ///< every organ node (indices)
   CavityEnvelope envelope;
   double z_diaphragm_m = 0;
