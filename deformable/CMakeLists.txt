@@ -7,7 +7,8 @@ add_library(costa_deformable STATIC
   mass_scaling.cpp
   elements/hex8_1pt.cpp
   elements/hex8_1pt_elastic.cpp
-  elements/tet4.cpp)
+  elements/tet4.cpp
+  elements/fluid_cavity.cpp)
 target_link_libraries(costa_deformable PUBLIC costa_materials costa_core Eigen3::Eigen
   PRIVATE costa_warnings)
 if(COSTA_OPENMP)

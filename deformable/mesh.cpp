@@ -233,6 +233,15 @@ int MeshBuilder::addBeam(int part, int n1, int n2, const std::array<double, 3>& 
   return e;
 }
 
+int MeshBuilder::addFluidCavity(FluidCavity cavity, double fluidDensity_kg_m3) {
+  if (cavity.part < -1 || cavity.part >= static_cast<int>(mesh_.parts.size()))
+    throw InputError("fluid cavity '" + cavity.name + "': part index " +
+                     std::to_string(cavity.part) + " does not exist (-1 for none)");
+  cavity::prepare(cavity, fluidDensity_kg_m3, mesh_.X.data(), mesh_.nodeIds);
+  mesh_.fluidCavities.push_back(std::move(cavity));
+  return static_cast<int>(mesh_.fluidCavities.size()) - 1;
+}
+
 namespace {
 /// Greedy colouring: each element takes the lowest colour none of its nodes has yet.
 void colourBlock(ElementBlock& blk, int nodeCount) {
@@ -324,6 +333,9 @@ Mesh MeshBuilder::build() {
     colourGroups(blk, m.nodeCount());
     m.blocks.push_back(std::move(blk));
   }
+  // Fluid cavities: ρ·V₀ on the surface nodes by area share (elements/fluid_cavity.h).
+  for (const FluidCavity& c : m.fluidCavities)
+    for (std::size_t a = 0; a < c.nodes.size(); ++a) m.mass[c.nodes[a]] += c.nodeMass_kg[a];
   mesh_ = Mesh{};
   partConn_.clear();
   partIds_.clear();

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "deformable/elements/fluid_cavity.h"
 #include "deformable/material_set.h"
 #include "deformable/sections.h"
 
@@ -111,6 +112,9 @@ struct Mesh {
   std::vector<BeamSection> beamSections;
   std::vector<ShellSection> shellSections;
   std::vector<DiscreteProperty> discretes;
+  /// Closed volumes of hydrostatic fluid (elements/fluid_cavity.h): a uniform pressure on their
+  /// surface; their fluid mass is already in `mass`.
+  std::vector<FluidCavity> fluidCavities;
 
   int nodeCount() const { return static_cast<int>(nodeIds.size()); }
   int elementCount() const;
@@ -142,6 +146,12 @@ public:
   /// A beam from node n1 to n2 with the section's y axis along yAxis (projected normal to the
   /// beam; LS-DYNA's orientation vector). addElement gives beams a default axis instead.
   int addBeam(int part, int n1, int n2, const std::array<double, 3>& yAxis, int id = -1);
+  /// A closed fluid cavity over existing nodes (elements/fluid_cavity.h): validates it (face
+  /// indices, closed and consistently oriented surface, V₀ > 0, K > 0, ρ > 0, part −1 or an
+  /// added part; InputError naming the cavity and the face or edge), computes V₀ and the fluid
+  /// mass ρ·V₀ (added to Mesh::mass by build(), by nodal area share). Returns its index in
+  /// Mesh::fluidCavities.
+  int addFluidCavity(FluidCavity cavity, double fluidDensity_kg_m3);
   int nodeCount() const { return static_cast<int>(mesh_.nodeIds.size()); }
   /// Computes lumped masses and colours; the builder is empty afterwards.
   Mesh build();

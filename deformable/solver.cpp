@@ -8,6 +8,7 @@
 
 #include "deformable/elements/beam2_bs.h"
 #include "deformable/elements/discrete.h"
+#include "deformable/elements/fluid_cavity.h"
 #include "deformable/elements/hex8_1pt.h"
 #include "deformable/elements/hex8_1pt_elastic.h"
 #include "deformable/elements/shell4_bt.h"
@@ -328,6 +329,13 @@ ExplicitSolver::ExplicitSolver(const Mesh& mesh, LoadCase loads, SolverOptions o
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   }
+  for (const FluidCavity& c : mesh_.fluidCavities) {  // the cavity's part owns its surface nodes too
+    if (c.part < 0) continue;
+    std::vector<int>& nodes = partNodes_[c.part];
+    nodes.insert(nodes.end(), c.nodes.begin(), c.nodes.end());
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  }
   plan_ = buildExecutionPlan(mesh_);
   for (const ElementBlock& blk : mesh_.blocks) elementCount_ += blk.size();
   discreteSlope_.assign(mesh_.blocks.size(), 0.0);
@@ -344,6 +352,14 @@ ExplicitSolver::ExplicitSolver(const Mesh& mesh, LoadCase loads, SolverOptions o
                                             [](std::uint8_t k) { return k == 0; }))
       throw InputError("node " + std::to_string(mesh_.nodeIds[i]) +
                        " has no mass (belongs to no element) and is not constrained");
+}
+
+std::string ExplicitSolver::describeControlling(const State& s) const {
+  if (s.controlling.cavity >= 0)
+    return "fluid cavity '" + mesh_.fluidCavities[s.controlling.cavity].name + "'";
+  if (s.controlling.element >= 0)
+    return describeElement(mesh_, s.controlling.block, s.controlling.element);
+  return "no live elements and no dtMax";
 }
 
 int ExplicitSolver::threadCount() const {
@@ -388,6 +404,15 @@ State ExplicitSolver::initialState() const {
     bs.status.assign(blk.size(), 0);
     s.blocks.push_back(std::move(bs));
   }
+  std::size_t gradSize = 0;
+  for (const FluidCavity& c : mesh_.fluidCavities) {
+    CavityState cs;
+    cs.volume = c.refVolume_m3;
+    cs.pressure = c.initialPressure_Pa;
+    s.cavities.push_back(cs);
+    gradSize = std::max(gradSize, 3 * c.nodes.size());
+  }
+  s.cavityGrad.assign(gradSize, 0.0);
   chunks = std::max(chunks, static_cast<int>(plan_.tasks.size()));
   s.chunks.assign(chunks, ChunkSum{});
   double ke = 0;
@@ -549,8 +574,47 @@ void ExplicitSolver::internalForces(State& s) const {
       ctrl = {plan.tasks[k].block, cs.argMin, cs.dtMin};
     }
   }
+  ctrl.elementDt = ctrl.dt;
   s.controlling = ctrl;
   if (failed > 0) handleFailures(s);
+  if (!mesh_.fluidCavities.empty()) cavityForces(s);
+}
+
+void ExplicitSolver::cavityForces(State& s) const {
+  // Serial, in cavity order (a cavity has a few hundred faces): bitwise the same for any
+  // thread count. f_int,a += −p ∂V/∂x_a (elements/fluid_cavity.h); E(V) into the internal energy.
+  double* f = s.fInt.data();
+  double* g = s.cavityGrad.data();
+  for (std::size_t ci = 0; ci < mesh_.fluidCavities.size(); ++ci) {
+    const FluidCavity& c = mesh_.fluidCavities[ci];
+    CavityState& cs = s.cavities[ci];
+    const double V = cavity::volume(c, s.x.data(), g);
+    if (!(V > 0) || !std::isfinite(V)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    ", step %ld: fluid cavity '%s': volume V = %.6g m^3 (V0 = %.6g m^3) is not "
+                    "positive or not finite: its surface folded through itself or the run is "
+                    "unstable",
+                    s.steps, c.name.c_str(), V, c.refVolume_m3);
+      throw SimulationError(timeLabel(s.time) + buf);
+    }
+    const double p = cavity::pressure(c, V), E = cavity::energy(c, V);
+    for (std::size_t a = 0; a < c.nodes.size(); ++a) {
+      double* fa = &f[3 * c.nodes[a]];
+      for (int d = 0; d < 3; ++d) fa[d] -= p * g[3 * a + d];
+    }
+    s.energy.internal += E - cs.energy;
+    cs.volume = V;
+    cs.pressure = p;
+    cs.energy = E;
+    // Stable step of the rank-one fluid stiffness (K/V) g gᵀ against the lumped masses.
+    const double w2 = cavity::omegaSquared(c, V, g, mesh_.mass.data(), dofKind_.data());
+    cs.dt = w2 > 0 ? 2.0 / std::sqrt(w2) : kInf;
+    if (cs.dt < s.controlling.dt || (s.controlling.element < 0 && s.controlling.cavity < 0)) {
+      s.controlling.dt = cs.dt;
+      s.controlling.cavity = static_cast<int>(ci);
+    }
+  }
 }
 
 void ExplicitSolver::handleFailures(State& s) const {
@@ -579,13 +643,11 @@ void ExplicitSolver::handleFailures(State& s) const {
 // --- time step -------------------------------------------------------------------------------
 void ExplicitSolver::stableTimeStep(State& s) const {
   double dt = options_.dtMax;
-  if (s.controlling.element >= 0) dt = std::min(dt, options_.dtSafety * s.controlling.dt);
+  if (s.controlling.element >= 0 || s.controlling.cavity >= 0)
+    dt = std::min(dt, options_.dtSafety * s.controlling.dt);
   if (!(dt > 0) || !std::isfinite(dt))
     throw SimulationError(timeLabel(s.time) + ": no finite stable time step (" +
-                          (s.controlling.element >= 0
-                               ? describeElement(mesh_, s.controlling.block, s.controlling.element)
-                               : std::string("no live elements and no dtMax")) +
-                          ")");
+                          describeControlling(s) + ")");
   s.dt = dt;
 }
 
@@ -731,6 +793,8 @@ void ExplicitSolver::partEnergies(const State& s, std::vector<double>& out) cons
     for (int k = 0; k < mesh_.blocks[b].size(); ++k)
       if (bs.status[k] == 0) e += bs.internalEnergy[k] + bs.hourglassEnergy[k];
   }
+  for (std::size_t c = 0; c < mesh_.fluidCavities.size() && c < s.cavities.size(); ++c)
+    if (mesh_.fluidCavities[c].part >= 0) out[mesh_.fluidCavities[c].part] += s.cavities[c].energy;
 }
 
 void ExplicitSolver::checkEnergy(const State& s) const {
@@ -767,10 +831,9 @@ void ExplicitSolver::checkEnergy(const State& s) const {
                   growth, s.partEnergyOlderTime);
     where = "part '" + mesh_.parts[worst].name + "'" + g;
   }
-  where += s.controlling.element >= 0
-               ? "controlling element: " +
-                     describeElement(mesh_, s.controlling.block, s.controlling.element)
-               : std::string("no controlling element");
+  where += s.controlling.cavity >= 0    ? "controlling: " + describeControlling(s)
+           : s.controlling.element >= 0 ? "controlling element: " + describeControlling(s)
+                                        : std::string("no controlling element");
   throw SimulationError(timeLabel(s.time) + buf + where +
                         "; the run is unstable (time step, material or contact)");
 }

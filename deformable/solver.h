@@ -3,7 +3,8 @@
 // One step (staggered central difference with lumped masses; Belytschko, Liu & Moran,
 // "Nonlinear Finite Elements", box 6.1), each stage one function of (const model, State&):
 //   internalForces   fⁿ_int from xⁿ, v^{n−½}: stress update, hourglass, bulk viscosity,
-//                    per-element stable dt, element energies, failures → erosion or stop
+//                    per-element stable dt, element energies, failures → erosion or stop;
+//                    then the fluid cavities (serial): −p ∂V/∂x, E(V), their step bound
 //   stableTimeStep   dt^{n+½} = min(safety × min_e Δt_e, dtMax); controlling element kept
 //   externalForces   nodal loads and gravity at tⁿ
 //   accelerations    aⁿ = (f_ext − f_int) / m
@@ -19,6 +20,7 @@
 
 #include <array>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "deformable/mesh.h"
@@ -154,6 +156,11 @@ private:
   /// One task's elements: forces into s.fInt / s.mInt, partial sums into `cs`.
   void runTask(const ElementTask& t, State& s, ChunkSum& cs) const;
   void checkEnergy(const State& s) const;
+  /// Fluid cavities (elements/fluid_cavity.h): pressure forces into s.fInt, E(V) into the
+  /// internal energy, their stable-step bound into s.controlling; SimulationError on V <= 0.
+  void cavityForces(State& s) const;
+  /// "part 'p' element 12 (hex8_1pt)" or "fluid cavity 'c'": what s.controlling names.
+  std::string describeControlling(const State& s) const;
   /// Energy per part now (see State::partEnergyOlder).
   void partEnergies(const State& s, std::vector<double>& out) const;
 

@@ -17,7 +17,8 @@ namespace costa::fe {
 /// = initial + external work (reactions of prescribed nodes included), to O(dt²).
 struct Energies {
   double kinetic = 0;       ///< ½ Σ m |v̄ⁿ|², v̄ⁿ = ½(v^{n−½} + v^{n+½})        (updateVelocities)
-  double internal = 0;      ///< Σ ∫ σ:D dV dt, live elements                   (internalForces)
+  double internal = 0;      ///< Σ ∫ σ:D dV dt, live elements, + the fluid cavities'
+                            ///< stored energy E(V) (elements/fluid_cavity.h) (internalForces)
   double hourglass = 0;     ///< work of hourglass forces, live elements          (internalForces)
   double damping = 0;       ///< work of bulk viscosity                          (internalForces)
   double eroded = 0;        ///< internal + hourglass energy of eroded elements  (erosion)
@@ -47,11 +48,24 @@ struct BlockState {
                                       ///< failed this step (internalForces → erosion)
 };
 
-/// The element that sets the time step.
+/// The element (or fluid cavity) that sets the time step.
 struct ControllingElement {
   int block = -1;
-  int element = -1;  ///< index in the block
-  double dt = 0;     ///< its stable step (before the safety factor) [s]
+  int element = -1;  ///< index in the block of the element with the smallest stable step
+  double dt = 0;     ///< the controlling stable step (before the safety factor) [s]: the
+                     ///< element's, or the cavity's when `cavity` >= 0
+  /// >= 0: the Mesh::fluidCavities index whose bound 2/ω is below every element's step (then
+  /// block/element still name the smallest-step element, elementDt its step); -1 otherwise.
+  int cavity = -1;
+  double elementDt = 0;  ///< the smallest element stable step [s] (= dt when cavity < 0)
+};
+
+/// Per fluid cavity (elements/fluid_cavity.h), at tⁿ                          (internalForces)
+struct CavityState {
+  double volume = 0;    ///< V [m³]
+  double pressure = 0;  ///< p [Pa]
+  double energy = 0;    ///< stored energy E(V) [J] (in Energies::internal)
+  double dt = 0;        ///< its stable step bound 2/ω [s]
 };
 
 /// Partial sums of one fixed chunk of elements or nodes; summed in chunk order, so totals do
@@ -77,6 +91,7 @@ struct State {
   /// shells); empty when the mesh has none                                    (updateRotations)
   std::vector<double> w;
   std::vector<BlockState> blocks;
+  std::vector<CavityState> cavities;  ///< one per Mesh::fluidCavities       (internalForces)
   Energies energy;
   ControllingElement controlling;
   int erodedCount = 0;
@@ -92,6 +107,7 @@ struct State {
   std::vector<double> mInt;  ///< internal nodal moments [N m], 3 per node (if w) (internalForces)
   std::vector<double> fExt;  ///< external nodal forces [N], 3 per node          (externalForces)
   std::vector<ChunkSum> chunks;  ///< partial sums, sized by initialState
+  std::vector<double> cavityGrad;  ///< ∂V/∂x of one cavity, 3 per surface node (internalForces)
 };
 
 }  // namespace costa::fe
