@@ -6,6 +6,7 @@
 
 #include "deformable/elements/beam2_bs.h"
 #include "deformable/elements/discrete.h"
+#include "deformable/elements/fluid_cavity.h"
 #include "deformable/elements/hex8_1pt.h"
 #include "deformable/elements/shell4_bt.h"
 #include "deformable/elements/tet4.h"
@@ -150,6 +151,28 @@ MassScalingReport scaleMassToTimeStep(Mesh& mesh, double dtTarget, double safety
       r.addedMassTotal += added;
       ++r.scaledElements;
     }
+  }
+  // Fluid cavities last (their bound reads the assembled nodal masses): ω² = (K/V₀) Σ g²/m over
+  // all dofs at the reference geometry (elements/fluid_cavity.h); ω² ∝ 1/m, so scaling every
+  // surface node's mass by ratio² lengthens the bound by ratio (uniform, not the least mass).
+  std::vector<double> g;
+  for (const FluidCavity& c : mesh.fluidCavities) {
+    g.assign(3 * c.nodes.size(), 0.0);
+    const double V = cavity::volume(c, mesh.X.data(), g.data());
+    const double w2 = cavity::omegaSquared(c, V, g.data(), mesh.mass.data(), nullptr);
+    if (!(w2 > 0)) continue;
+    const double z = c.dampingRatio;
+    const double dtSafe = safety * 2.0 / std::sqrt(w2) * (std::sqrt(1 + z * z) - z);
+    if (dtSafe >= dtTarget) continue;
+    const double grow = (dtTarget / dtSafe) * (dtTarget / dtSafe) * (1 + 1e-12) - 1.0;
+    double added = 0;
+    for (int n : c.nodes) {
+      added += mesh.mass[n] * grow;
+      mesh.mass[n] *= 1.0 + grow;
+    }
+    if (c.part >= 0) r.addedMassPerPart[c.part] += added;
+    r.addedMassTotal += added;
+    ++r.scaledCavities;
   }
   return r;
 }

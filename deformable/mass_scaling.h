@@ -17,6 +17,12 @@
 // heavier has m_h ≥ 2μ*, else both nodes at 2μ*. The mass goes to the element's part in the
 // report (it sits on nodes shared with other parts). A muscle stiffens as it stretches, so its
 // scaled step holds at the reference length (stepStiffness in discrete.h).
+//
+// Fluid cavities (elements/fluid_cavity.h) after everything: a cavity whose bound
+// safety·(2/ω)(√(1+ζ²) − ζ) at the reference geometry (ω² = (K/V₀) Σ g²/m over all dofs, with
+// the masses as scaled so far) is below the target gets every surface node's mass multiplied by
+// (dt_target / its bound)² (ω² ∝ 1/m): the bound becomes the target. Uniform, not the least
+// added mass; it also adds inertia to the wall carrying the cavity.
 #pragma once
 
 #include <vector>
@@ -33,6 +39,9 @@ struct MassScalingReport {
   /// Beams and shells: rotary inertia added to their nodes [kg m²], indexed like Mesh::parts.
   std::vector<double> addedRotaryInertiaPerPart;
   int scaledElements = 0;
+  /// Fluid cavities whose surface nodes were scaled (below; their mass goes to the cavity's part
+  /// when it names one, else only to the total).
+  int scaledCavities = 0;
 };
 
 /// Adds mass to `mesh` (Mesh::mass) so that safety × every element's stable step ≥ dtTarget

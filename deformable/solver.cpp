@@ -599,17 +599,33 @@ void ExplicitSolver::cavityForces(State& s) const {
       throw SimulationError(timeLabel(s.time) + buf);
     }
     const double p = cavity::pressure(c, V), E = cavity::energy(c, V);
+    // Stable step of the rank-one fluid stiffness (K/V) g gᵀ against the lumped masses.
+    const double w2 = cavity::omegaSquared(c, V, g, mesh_.mass.data(), dofKind_.data());
+    const double w = std::sqrt(w2);
+    // Viscous pressure q = −(2ζ/ω)(K/V) V̇ with V̇ = g·v^{n−½}.
+    double q = 0;
+    if (c.dampingRatio > 0 && w > 0) {
+      double Vdot = 0;
+      for (std::size_t a = 0; a < c.nodes.size(); ++a) {
+        const double* va = &s.v[3 * c.nodes[a]];
+        Vdot += g[3 * a] * va[0] + g[3 * a + 1] * va[1] + g[3 * a + 2] * va[2];
+      }
+      q = -2.0 * c.dampingRatio / w * (c.bulkModulus_Pa / V) * Vdot;
+    }
+    // Its work over [t^{n−1}, tⁿ] by the trapezoid rule in V (second order, like E(V)).
+    s.energy.damping += -0.5 * (cs.viscousPressure + q) * (V - cs.volume);
+    const double pq = p + q;
     for (std::size_t a = 0; a < c.nodes.size(); ++a) {
       double* fa = &f[3 * c.nodes[a]];
-      for (int d = 0; d < 3; ++d) fa[d] -= p * g[3 * a + d];
+      for (int d = 0; d < 3; ++d) fa[d] -= pq * g[3 * a + d];
     }
     s.energy.internal += E - cs.energy;
     cs.volume = V;
     cs.pressure = p;
+    cs.viscousPressure = q;
     cs.energy = E;
-    // Stable step of the rank-one fluid stiffness (K/V) g gᵀ against the lumped masses.
-    const double w2 = cavity::omegaSquared(c, V, g, mesh_.mass.data(), dofKind_.data());
-    cs.dt = w2 > 0 ? 2.0 / std::sqrt(w2) : kInf;
+    const double z = c.dampingRatio;
+    cs.dt = w > 0 ? 2.0 / w * (std::sqrt(1 + z * z) - z) : kInf;
     if (cs.dt < s.controlling.dt || (s.controlling.element < 0 && s.controlling.cavity < 0)) {
       s.controlling.dt = cs.dt;
       s.controlling.cavity = static_cast<int>(ci);

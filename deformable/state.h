@@ -63,7 +63,8 @@ struct ControllingElement {
 /// Per fluid cavity (elements/fluid_cavity.h), at tⁿ                          (internalForces)
 struct CavityState {
   double volume = 0;    ///< V [m³]
-  double pressure = 0;  ///< p [Pa]
+  double pressure = 0;  ///< p(V) [Pa] (elastic; without the viscous q)
+  double viscousPressure = 0;  ///< q [Pa] (FluidCavity::dampingRatio > 0; applied with p)
   double energy = 0;    ///< stored energy E(V) [J] (in Energies::internal)
   double dt = 0;        ///< its stable step bound 2/ω [s]
 };

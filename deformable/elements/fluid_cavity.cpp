@@ -115,6 +115,8 @@ void prepare(FluidCavity& c, double density, const double* X, const std::vector<
     throw InputError(where + ": fluid density must be > 0 [kg/m^3]");
   if (!std::isfinite(c.initialPressure_Pa))
     throw InputError(where + ": initial pressure must be finite [Pa]");
+  if (!(c.dampingRatio >= 0 && c.dampingRatio < 10))
+    throw InputError(where + ": damping ratio must be in [0, 10)");
   if (c.faces.empty() || c.faces.size() % 4 != 0)
     throw InputError(where + ": faces need 4 node indices per quad (got " +
                      std::to_string(c.faces.size()) + " indices)");

@@ -39,6 +39,15 @@
 //   f_int,a = ∂E/∂x_a = −p ∂V/∂x_a          (the fluid pushes the wall outward when p > 0),
 // so the force is conservative and the energy balance closes with E in Energies::internal.
 //
+// Damping (optional, not in LS-DYNA's linear fluid, which has none: the volume mode of a stiff
+// fluid in a soft wall otherwise rings undamped; the blood hexes it replaces had bulk
+// viscosity). A viscous pressure proportional to the volume rate, scaled so that ζ is the
+// damping ratio of the cavity's own (rank-one) mode:
+//   q = −(2ζ/ω) (K/V) V̇,   V̇ = Σ_a ∂V/∂x_a · v_a (v^{n−½}, as the elements' bulk viscosity)
+// applied with p: f_int,a = −(p + q) ∂V/∂x_a; its work, by the trapezoid rule in V,
+// −½(q^{n−1} + qⁿ)(Vⁿ − V^{n−1}), goes to Energies::damping. The step bound becomes (2/ω)(√(1+ζ²) − ζ) (the damped
+// oscillator's central-difference limit; Belytschko, Liu & Moran box 6.1).
+//
 // Stable step. The tangent stiffness of the fluid is (−dp/dV) g gᵀ = (K/V) g gᵀ (g = ∂V/∂x,
 // the geometric term p ∂²V/∂x² is dropped: p ≪ K), rank one; against the lumped masses its one
 // nonzero eigenvalue is exactly
@@ -70,6 +79,8 @@ struct FluidCavity {
   std::vector<int> faces;
   double bulkModulus_Pa = 2.2e9;   ///< K [Pa] (water/blood ≈ 2.2 GPa)
   double initialPressure_Pa = 0;   ///< p₀ [Pa]: the pressure at V = V₀
+  /// ζ [-] of the cavity's volume mode (viscous pressure q above); 0 = undamped (LS-DYNA).
+  double dampingRatio = 0;
   int part = -1;                   ///< part credited with the fluid's energy (-1: none)
   // --- computed by MeshBuilder::addFluidCavity ---
   double density_kg_m3 = 0;        ///< ρ [kg/m³]
@@ -96,7 +107,7 @@ double energy(const FluidCavity& c, double V);
 /// node, ExplicitSolver's: 0 free) is 0 (all dofs when dofKind is null); mass = Mesh::mass.
 double omegaSquared(const FluidCavity& c, double V, const double* grad, const double* mass,
                     const std::uint8_t* dofKind);
-/// Validates c (MeshBuilder::addFluidCavity): K > 0, ρ > 0, p₀ finite, 4 indices per face, all
+/// Validates c (MeshBuilder::addFluidCavity): K > 0, ρ > 0, p₀ finite, 0 <= ζ < 10, 4 indices per face, all
 /// in [0, nodeCount), each face with >= 3 distinct nodes (only n3 == n4 may repeat), the surface
 /// closed and consistently oriented (every edge in exactly two faces, once in each direction),
 /// V₀ > 0; else InputError naming the cavity and the face or edge (user node ids from

@@ -12,6 +12,7 @@
 
 #include "deformable/elements/fluid_cavity.h"
 #include "deformable/elements/tet4.h"
+#include "deformable/mass_scaling.h"
 #include "fe_test_util.h"
 #include "src/core/error.h"
 
@@ -311,6 +312,13 @@ TEST(FluidCavity, InputErrorsNameTheCavityAndTheDefect) {
   const std::string degenerate =
       inputErrorOf([&] { add([](std::vector<int>& f) { f[1] = f[0]; }); });
   EXPECT_NE(degenerate.find("degenerate"), std::string::npos) << degenerate;
+  const std::string badZeta = inputErrorOf([] {
+    MeshBuilder b;
+    FluidCavity c = makeCavity(boxSurface(b, {0, 0, 0}, {0.1, 0.1, 0.1}, 1));
+    c.dampingRatio = -0.1;
+    b.addFluidCavity(c, 1000);
+  });
+  EXPECT_NE(badZeta.find("damping ratio"), std::string::npos) << badZeta;
   const std::string badK = inputErrorOf([] {
     MeshBuilder b;
     auto faces = boxSurface(b, {0, 0, 0}, {0.1, 0.1, 0.1}, 1);
@@ -353,12 +361,18 @@ struct Piston {
   double A = 0, h = 0, Mtop = 0;
 };
 
-Piston makePiston(double v0) {
+Piston makePiston(double v0, double zeta = 0) {
   Piston P;
   const double a = 0.1;
   P.h = 0.05;
   P.A = a * a;
-  P.mesh = boxCavityMesh({0, 0, 0}, {a, a, P.h}, 1);
+  {
+    MeshBuilder b;
+    FluidCavity c = makeCavity(boxSurface(b, {0, 0, 0}, {a, a, P.h}, 1));
+    c.dampingRatio = zeta;
+    b.addFluidCavity(c, 1000);
+    P.mesh = b.build();
+  }
   for (int i = 0; i < P.mesh.nodeCount(); ++i) {
     if (P.mesh.X[3 * i + 2] > 0.5 * P.h) {
       P.top.push_back(i);
@@ -404,8 +418,22 @@ void stepAt(const ExplicitSolver& solver, State& s, double factor) {
   ++s.steps;
 }
 
-TEST(FluidCavity, PistonIsStableBelowTheBoundAndDivergesAbove) {
-  const Piston P = makePiston(1e-3);
+TEST(FluidCavity, DampedPistonStableStepIsTheDampedOscillatorBound) {
+  const double zeta = 0.3;
+  const Piston P = makePiston(0.0, zeta);
+  ExplicitSolver solver(P.mesh, P.loads);
+  State s = solver.initialState();
+  solver.internalForces(s);
+  const double w = std::sqrt(2.2e9 * P.A * P.A / (P.A * P.h * P.Mtop));
+  const double expect = 2 / w * (std::sqrt(1 + zeta * zeta) - zeta);
+  EXPECT_NEAR(s.controlling.dt, expect, 1e-12 * expect);
+}
+
+class PistonBound : public ::testing::TestWithParam<double> {};
+
+TEST_P(PistonBound, StableBelowTheBoundAndDivergesAbove) {
+  const double zeta = GetParam();
+  const Piston P = makePiston(1e-3, zeta);
   ExplicitSolver solver(P.mesh, P.loads);
   auto maxDeviation = [&](double factor, int steps) {
     State s = solver.initialState();
@@ -424,7 +452,41 @@ TEST(FluidCavity, PistonIsStableBelowTheBoundAndDivergesAbove) {
   // Amplitude v0/ω / h: ~1e-3 m/s over ω ~ 1e5/s: tiny and bounded below the bound.
   EXPECT_LT(below, 1e-5);
   EXPECT_GT(above, 1e-2);
-  std::printf("piston max |V/V0-1|: 0.98 x bound %.3g, 1.02 x bound %.3g\n", below, above);
+  std::printf("piston (zeta %.2f) max |V/V0-1|: 0.98 x bound %.3g, 1.02 x bound %.3g\n", zeta,
+              below, above);
+}
+INSTANTIATE_TEST_SUITE_P(FluidCavity, PistonBound, ::testing::Values(0.0, 0.3));
+
+TEST(FluidCavity, DampedPistonDecaysWithTheLogarithmicDecrementAndBalancesEnergy) {
+  const double zeta = 0.05, K = 2.2e9;
+  const Piston P = makePiston(1e-2, zeta);
+  const double V0 = P.A * P.h, w = std::sqrt(K * P.A * P.A / (V0 * P.Mtop)), T = 2 * kPi / w;
+  SolverOptions o;
+  // The viscous force of the first half step (from v⁰, before any volume change) does work the
+  // balance does not see (as the elements' bulk viscosity): ζ ω dt of E0, 3e-4 at T/1000.
+  o.dtMax = T / 1000;
+  ExplicitSolver solver(P.mesh, P.loads, o);
+  State s = solver.initialState();
+  // Successive compression peaks V0 − V_min, one per period.
+  std::vector<double> peaks;
+  double prev = 0, prev2 = 0, errMax = 0;
+  const double E0 = s.energy.kinetic;
+  while (peaks.size() < 5) {
+    solver.step(s);
+    const double d = V0 - s.cavities[0].volume;
+    if (s.steps > 2 && prev > prev2 && prev >= d && prev > 0) peaks.push_back(prev);
+    prev2 = prev;
+    prev = d;
+    errMax = std::max(errMax, std::fabs(s.energy.balanceError()));
+    ASSERT_LT(s.steps, 100000);
+  }
+  const double delta = std::log(peaks.front() / peaks.back()) / (peaks.size() - 1);
+  const double expect = 2 * kPi * zeta / std::sqrt(1 - zeta * zeta);
+  EXPECT_NEAR(delta / expect, 1.0, 1e-2);
+  EXPECT_GT(s.energy.damping, 0.5 * E0);  // most of it dissipated after 4.5 periods
+  EXPECT_LT(errMax, 1e-3 * E0);
+  std::printf("damped piston: log decrement %.5f (closed form %.5f), dissipated %.3f of E0, "
+              "energy error %.2e\n", delta, expect, s.energy.damping / E0, errMax / E0);
 }
 
 /// Root r in (0, 1) of K V0 (1 − r + r ln r) = E (the turning point of the compression).
@@ -503,6 +565,28 @@ TEST(FluidCavity, NonPositiveVolumeIsASimulationErrorNamingTheCavity) {
     EXPECT_NE(std::string(e.what()).find("fluid cavity 'blood'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("not positive"), std::string::npos) << e.what();
   }
+}
+
+TEST(FluidCavity, MassScalingLengthensTheCavityBoundToTheTarget) {
+  Piston P = makePiston(0.0);
+  // All dofs free for the comparison (mass scaling does not know the constraints).
+  ExplicitSolver before(P.mesh, {});
+  State s0 = before.initialState();
+  before.internalForces(s0);
+  const double bound = s0.controlling.dt, target = 3 * 0.9 * bound;
+  const double m0 = P.mesh.totalMass();
+  const MassScalingReport r = scaleMassToTimeStep(P.mesh, target, 0.9);
+  EXPECT_EQ(r.scaledCavities, 1);
+  EXPECT_NEAR(r.addedMassTotal, 8 * m0, 1e-9 * m0);  // ratio 3: masses ×9
+  EXPECT_NEAR(P.mesh.totalMass(), 9 * m0, 1e-9 * m0);
+  ExplicitSolver after(P.mesh, {});
+  State s1 = after.initialState();
+  after.internalForces(s1);
+  EXPECT_NEAR(0.9 * s1.controlling.dt, target, 1e-9 * target);
+  // A target the cavity already meets adds nothing.
+  const MassScalingReport none = scaleMassToTimeStep(P.mesh, 0.5 * target, 0.9);
+  EXPECT_EQ(none.scaledCavities, 0);
+  EXPECT_EQ(none.addedMassTotal, 0.0);
 }
 
 // --- a shell box filled with fluid, squeezed --------------------------------------------------
