@@ -15,6 +15,7 @@
 #include "deformable/mass_scaling.h"
 #include "fe_test_util.h"
 #include "src/core/error.h"
+#include "src/core/load_curve.h"
 
 namespace costa::fe {
 namespace {
@@ -674,6 +675,141 @@ TEST(FluidCavity, ShellBoxConservesEnergyMomentumAndIsThreadIndependent) {
     for (int d = 0; d < 3; ++d) P[d] += sb.mesh.mass[i] * s1.v[3 * i + d];
   const double pScale = 0.5 * sb.mesh.totalMass() * 2.0;
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(P[d], 0, 1e-9 * pScale);
+}
+
+// --- a hollow hex box: the cavity against a core of near-incompressible hexes ---------------
+/// A cube of 4×4×4 hex cells (edge L), the outer layer a soft elastic wall; the inner 2×2×2
+/// cells either blood-like hex8_sri elements (K = 2.2 GPa, ν = 0.4999, as models/organs'
+/// heart_blood) or a FluidCavity on the inner surface. The outer surface is compressed
+/// uniformly towards the centre (prescribed velocity, ramp then hold).
+struct HollowBox {
+  Mesh mesh;
+  LoadCase loads;
+  int corePart = -1;
+};
+
+HollowBox makeHollowBox(bool cavityCore, double epsRate, double tRamp) {
+  constexpr int n = 4;
+  const double L = 0.04, h = L / n, K = 2.2e9, rho = 1060;
+  MeshBuilder b;
+  // Wall E = 2 MPa: its lowest period (~L/c = 0.04 m / 44 m/s ≈ 1 ms) is well below the 5 ms ramp.
+  const int wallMat = b.addMaterial("wall", test::elastic(1050, 2e6, 0.45));
+  Part wp;
+  wp.name = "wall";
+  wp.material = wallMat;
+  const int wall = b.addPart(wp);
+  int core = -1;
+  if (!cavityCore) {
+    const double nu = 0.4999;  // the registry's largest; models/organs' heart_blood
+    const int bloodMat = b.addMaterial("blood", test::elastic(rho, 3 * K * (1 - 2 * nu), nu));
+    Part cp;
+    cp.name = "blood";
+    cp.material = bloodMat;
+    cp.type = ElementType::kHex8Selective;
+    core = b.addPart(cp);
+  }
+  std::map<std::tuple<int, int, int>, int> idx;
+  auto node = [&](int i, int j, int k) {
+    const auto key = std::make_tuple(i, j, k);
+    auto it = idx.find(key);
+    if (it != idx.end()) return it->second;
+    return idx[key] = b.addNode(i * h, j * h, k * h);
+  };
+  auto inner = [](int i) { return i >= 1 && i < n - 1; };
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const bool isCore = inner(i) && inner(j) && inner(k);
+        if (isCore && cavityCore) continue;
+        b.addElement(isCore ? core : wall,
+                     {node(i, j, k), node(i + 1, j, k), node(i + 1, j + 1, k), node(i, j + 1, k),
+                      node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1),
+                      node(i, j + 1, k + 1)});
+      }
+  if (cavityCore) {
+    // The inner cube [1, n−1]³ (grid units), normals out of the fluid (into the wall).
+    std::vector<int> faces;
+    for (int ax = 0; ax < 3; ++ax)
+      for (int side = 0; side < 2; ++side) {
+        const int u = (ax + 1) % 3, v = (ax + 2) % 3;
+        for (int a = 1; a < n - 1; ++a)
+          for (int c = 1; c < n - 1; ++c) {
+            int ids[4];
+            const int du[4] = {0, 1, 1, 0}, dv[4] = {0, 0, 1, 1};
+            for (int q = 0; q < 4; ++q) {
+              int g[3];
+              g[ax] = side ? n - 1 : 1;
+              g[u] = a + du[q];
+              g[v] = c + dv[q];
+              ids[q] = node(g[0], g[1], g[2]);
+            }
+            if (side == 1)
+              faces.insert(faces.end(), {ids[0], ids[1], ids[2], ids[3]});
+            else
+              faces.insert(faces.end(), {ids[0], ids[3], ids[2], ids[1]});
+          }
+      }
+    FluidCavity c = makeCavity(faces, K);
+    c.part = wall;
+    b.addFluidCavity(c, rho);
+  }
+  HollowBox hb;
+  hb.corePart = core;
+  hb.mesh = b.build();
+  // Outer nodes: v = −ε̇(t) (X − centre), ε̇ constant for t < tRamp, then 0 (hold).
+  LoadCurve ramp({0.0, tRamp, tRamp * (1 + 1e-9), 1.0}, {1.0, 1.0, 0.0, 0.0});
+  for (const auto& [key, id] : idx) {
+    const auto [i, j, k] = key;
+    if (i != 0 && i != n && j != 0 && j != n && k != 0 && k != n) continue;
+    const int g[3] = {i, j, k};
+    for (int d = 0; d < 3; ++d) {
+      PrescribedMotion pm;
+      pm.node = id;
+      pm.dof = d;
+      pm.curve = ramp;
+      pm.scale = -epsRate * (g[d] * h - 0.5 * L);
+      hb.loads.prescribed.push_back(pm);
+    }
+  }
+  return hb;
+}
+
+TEST(FluidCavity, HollowHexBoxCavityPressureMatchesTheBloodHexCore) {
+  const double epsRate = 0.2, tRamp = 5e-3, tEnd = 1e-2;  // 0.1 % linear strain, then hold
+  double pressure[2] = {0, 0};
+  for (int variant = 0; variant < 2; ++variant) {
+    const bool cavityCore = variant == 1;
+    const HollowBox hb = makeHollowBox(cavityCore, epsRate, tRamp);
+    ExplicitSolver solver(hb.mesh, hb.loads);
+    State s = solver.initialState();
+    double pSum = 0, errMax = 0, escale = 0;
+    int pN = 0;
+    while (s.time < tEnd) {
+      solver.step(s);
+      errMax = std::max(errMax, std::fabs(s.energy.balanceError()));
+      escale = std::max(escale, std::fabs(s.energy.externalWork));
+      if (s.time < tRamp + 1e-3) continue;  // average over the hold after 1 ms
+      double p = 0;
+      if (cavityCore) {
+        p = s.cavities[0].pressure;
+      } else {  // mean of −tr σ / 3 over the core's 8 points per element
+        const int b = hb.mesh.blocks[0].part == hb.corePart ? 0 : 1;
+        const auto& st = s.blocks[b].stress;
+        for (const Voigt6& sg : st) p += -(sg[0] + sg[1] + sg[2]) / 3.0 / st.size();
+      }
+      pSum += p;
+      ++pN;
+    }
+    pressure[variant] = pSum / pN;
+    EXPECT_LT(errMax, 1e-2 * escale) << (cavityCore ? "cavity" : "hex core");
+    std::printf("hollow box, %s core: %ld steps, dt %.3g s, mean pressure %.5g Pa, energy error "
+                "%.2e of the work %.4g J\n", cavityCore ? "fluid cavity" : "blood hex",
+                s.steps, s.dt, pressure[variant], errMax / escale, escale);
+  }
+  // Measured: blood hexes 26.0 kPa, cavity 25.5 kPa (−2.2 %; −0.3 % with a 20 MPa wall): the
+  // hexes' shear modulus (G = 0.44 MPa at ν = 0.4999, against the wall's 0.69 MPa) and the
+  // 2×2×2 core's discretisation; a wrong pressure law or sign would be off by far more.
+  EXPECT_NEAR(pressure[1] / pressure[0], 1.0, 0.05);
 }
 
 }  // namespace
