@@ -139,10 +139,20 @@ void CoupledSimulation::addSurfaceContact(const SurfaceContactSpec& spec) {
     throw InputError(where + ": friction needs 0 <= mu_dynamic <= mu_static and decay >= 0");
   if (spec.max_search_interval < 1) throw InputError(where + ": max_search_interval must be >= 1");
   if (fe_.steps > 0) throw InputError(where + ": add surface contacts before the first step");
+  if (spec.slave_points == SlavePoints::kFaceGauss && (spec.face_gauss_order < 1 || spec.face_gauss_order > 4))
+    throw InputError(where + ": face_gauss_order must be 1..4");
   SurfaceContact sc;
-  sc.passes.emplace_back(mesh, surfaceNodes(mesh, spec.slave_part), surfaceSegments(mesh, spec.master_part), spec);
-  if (spec.symmetric)
-    sc.passes.emplace_back(mesh, surfaceNodes(mesh, spec.master_part), surfaceSegments(mesh, spec.slave_part), spec);
+  if (spec.slave_points == SlavePoints::kFaceGauss) {
+    sc.facePasses.emplace_back(mesh, surfaceSegments(mesh, spec.slave_part), surfaceSegments(mesh, spec.master_part),
+                               spec);
+    if (spec.symmetric)
+      sc.facePasses.emplace_back(mesh, surfaceSegments(mesh, spec.master_part),
+                                 surfaceSegments(mesh, spec.slave_part), spec);
+  } else {
+    sc.passes.emplace_back(mesh, surfaceNodes(mesh, spec.slave_part), surfaceSegments(mesh, spec.master_part), spec);
+    if (spec.symmetric)
+      sc.passes.emplace_back(mesh, surfaceNodes(mesh, spec.master_part), surfaceSegments(mesh, spec.slave_part), spec);
+  }
   sc.nodes = surfaceNodes(mesh, spec.slave_part);
   for (int v : surfaceNodes(mesh, spec.master_part)) sc.nodes.push_back(v);
   std::sort(sc.nodes.begin(), sc.nodes.end());
@@ -395,6 +405,9 @@ void CoupledSimulation::step() {
     r.max_depth_m = 0;
     r.elastic_J = 0;
     for (NodeToSegmentPass& pass : sc.passes)
+      r.force_N += pass.apply(fe_, live_, penaltyDt_, dt_avg, &r.active_nodes, &r.max_depth_m, &r.elastic_J,
+                              &r.dissipated_J);
+    for (FaceToSegmentPass& pass : sc.facePasses)  // active_nodes counts points here
       r.force_N += pass.apply(fe_, live_, penaltyDt_, dt_avg, &r.active_nodes, &r.max_depth_m, &r.elastic_J,
                               &r.dissipated_J);
     for (std::size_t j = 0; j < sc.nodes.size(); ++j)

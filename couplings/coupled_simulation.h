@@ -169,8 +169,8 @@ public:
                     std::vector<TiedNodeSpec> tied, std::vector<RigidContactSpec> contacts,
                     CouplingOptions options = {});
 
-  /// Adds a node-to-segment contact between deformable parts (surface_contact.h), before the
-  /// first step. Its InterfaceResult follows the rigid contacts' (force = on the master side;
+  /// Adds a node-to-segment (or, SurfaceContactSpec::slave_points = kFaceGauss, segment-based)
+  /// contact between deformable parts (surface_contact.h), before the first step. Its InterfaceResult follows the rigid contacts' (force = on the master side;
   /// work_J from the contact forces' work on both surfaces, as the FE counts it).
   void addSurfaceContact(const SurfaceContactSpec& spec);
   /// Adds a tied (glued, with offset) or sliding-only interface between deformable parts
@@ -243,7 +243,8 @@ private:
   std::vector<rigid::SpatialForce> buffer_;          ///< this step's forces, before scaling
   struct SurfaceContact {
     int result = 0;                         ///< index in results_
-    std::vector<NodeToSegmentPass> passes;  ///< one, or two when symmetric
+    std::vector<NodeToSegmentPass> passes;  ///< one, or two when symmetric (slave_points = kNodes)
+    std::vector<FaceToSegmentPass> facePasses;  ///< the same, slave_points = kFaceGauss
     std::vector<int> nodes;                 ///< every node the interface can load
     std::vector<double> f, v_old;           ///< its contact forces and v^{n−½} this step
   };

@@ -1,9 +1,11 @@
-// costa/couplings/surface_contact.cpp — node-to-segment contact (equations in the header).
+// costa/couplings/surface_contact.cpp — node-to-segment and segment-based (Gauss-point) contact
+// (equations in the header).
 #include "couplings/surface_contact.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 
 #include "src/core/error.h"
 
@@ -264,6 +266,283 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
       s.fExt[3 * node + d] += F[d];
       for (int a = 0; a < 4; ++a) s.fExt[3 * sg.nodes[a] + d] -= bestProj.N[a] * F[d];
     }
+    resultant -= F;
+    ++*active;
+    *max_depth = std::max(*max_depth, bestDepth);
+    if (elastic) *elastic += 0.5 * kp * bestDepth * bestDepth;
+    if (dissipated) *dissipated += ((fn - kp * bestDepth) * rate + ft.norm() * slip) * dt_avg;
+  }
+  return resultant;
+}
+
+namespace {
+
+/// |x_ξ × x_η| of the bilinear quad at (ξ, η) [m²] (the area Jacobian).
+double areaJacobian(const std::array<Vec3, 4>& x, double xi, double eta) {
+  Vec3 xs = Vec3::Zero(), xe = Vec3::Zero();
+  for (int a = 0; a < 4; ++a) {
+    xs += 0.25 * kXi[a] * (1 + eta * kEta[a]) * x[a];
+    xe += 0.25 * kEta[a] * (1 + xi * kXi[a]) * x[a];
+  }
+  return xs.cross(xe).norm();
+}
+
+std::array<double, 4> shape(double xi, double eta) {
+  std::array<double, 4> N{};
+  for (int a = 0; a < 4; ++a) N[a] = 0.25 * (1 + xi * kXi[a]) * (1 + eta * kEta[a]);
+  return N;
+}
+
+/// 1-D Gauss–Legendre rule of order n (1..4) on [−1, 1].
+void gaussRule(int n, std::array<double, 4>& x, std::array<double, 4>& w) {
+  switch (n) {
+    case 1: x = {0, 0, 0, 0}; w = {2, 0, 0, 0}; break;
+    case 2: x = {-1 / std::sqrt(3.0), 1 / std::sqrt(3.0), 0, 0}; w = {1, 1, 0, 0}; break;
+    case 3: x = {-std::sqrt(0.6), 0, std::sqrt(0.6), 0}; w = {5.0 / 9, 8.0 / 9, 5.0 / 9, 0}; break;
+    default:
+      x = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+      w = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  }
+}
+
+std::array<Vec3, 4> faceX(const std::vector<double>& v, const SurfaceSegment& f) {
+  return {at(v, f.nodes[0]), at(v, f.nodes[1]), at(v, f.nodes[2]), at(v, f.nodes[3])};
+}
+
+/// ρ_a = m_a / A_a at each face's 4 nodes, A_a = Σ_faces ∫ N_a dA (reference X, n×n rule) [kg/m²].
+std::vector<double> arealDensity(const fe::Mesh& mesh, const std::vector<SurfaceSegment>& faces, int n,
+                                 const std::array<double, 4>& gx, const std::array<double, 4>& gw) {
+  std::vector<double> area(static_cast<std::size_t>(mesh.nodeCount()), 0.0);
+  for (const SurfaceSegment& f : faces) {
+    const std::array<Vec3, 4> x = faceX(mesh.X, f);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double w = gw[i] * gw[j] * areaJacobian(x, gx[i], gx[j]);
+        const std::array<double, 4> N = shape(gx[i], gx[j]);
+        for (int a = 0; a < 4; ++a) area[f.nodes[a]] += w * N[a];
+      }
+  }
+  std::vector<double> rho(4 * faces.size(), 0.0);
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (int a = 0; a < 4; ++a) {
+      const int v = faces[k].nodes[a];
+      rho[4 * k + a] = area[v] > 0 ? mesh.mass[v] / area[v] : 0.0;
+    }
+  return rho;
+}
+
+/// ρ_f = (ρ_e V₀,e / 2) / A_f per face [kg/m²]: the part of its hex's mass lumped at the face's 4
+/// nodes (equal split, MeshBuilder::build) over the face's reference area (n×n rule).
+std::vector<double> faceDensity(const fe::Mesh& mesh, const std::vector<SurfaceSegment>& faces, int n,
+                                const std::array<double, 4>& gx, const std::array<double, 4>& gw) {
+  std::vector<double> rho(faces.size(), 0.0);
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const SurfaceSegment& f = faces[k];
+    const fe::ElementBlock& blk = mesh.blocks[static_cast<std::size_t>(f.block)];
+    const double rho_e = fe::densityOf(mesh.materials[static_cast<std::size_t>(mesh.parts[blk.part].material)]);
+    const double m_half = 0.5 * rho_e * blk.refVolume[static_cast<std::size_t>(f.element)];
+    const std::array<Vec3, 4> x = faceX(mesh.X, f);
+    double area = 0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) area += gw[i] * gw[j] * areaJacobian(x, gx[i], gx[j]);
+    rho[k] = area > 0 ? m_half / area : 0.0;
+  }
+  return rho;
+}
+
+}  // namespace
+
+FaceToSegmentPass::FaceToSegmentPass(const fe::Mesh& mesh, std::vector<SurfaceSegment> slave_faces,
+                                     std::vector<SurfaceSegment> segments, const SurfaceContactSpec& spec)
+    : mesh_(mesh), faces_(std::move(slave_faces)), segs_(std::move(segments)), spec_(spec) {
+  const std::string where = "surface contact '" + spec.name + "'";
+  if (segs_.empty()) throw InputError(where + ": the master part has no hex faces");
+  if (faces_.empty()) throw InputError(where + ": slave_points = kFaceGauss needs hex faces on the slave part");
+  if (spec.face_gauss_order < 1 || spec.face_gauss_order > 4)
+    throw InputError(where + ": face_gauss_order must be 1..4, got " + std::to_string(spec.face_gauss_order));
+  n_ = spec.face_gauss_order;
+  nn_ = n_ * n_;
+  gaussRule(n_, gx_, gw_);
+  // Margin and depth limit per master segment: as NodeToSegmentPass.
+  double sum = 0;
+  segMinEdge_.resize(segs_.size());
+  for (std::size_t k = 0; k < segs_.size(); ++k) {
+    double mn = 1e300;
+    for (int j = 0; j < 4; ++j) {
+      const double l = (at(mesh_.X, segs_[k].nodes[j]) - at(mesh_.X, segs_[k].nodes[(j + 1) % 4])).norm();
+      sum += l;
+      mn = std::min(mn, l);
+    }
+    const double h = segmentThickness(mesh_, segs_[k]);
+    segMinEdge_[k] = h > 0 ? std::min(mn, h) : mn;
+  }
+  margin_ = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
+  faceRho_ = arealDensity(mesh_, faces_, n_, gx_, gw_);
+  segRho_ = arealDensity(mesh_, segs_, n_, gx_, gw_);
+  faceMassRho_ = faceDensity(mesh_, faces_, n_, gx_, gw_);
+  segMassRho_ = faceDensity(mesh_, segs_, n_, gx_, gw_);
+  // Points: face f's point (i, j) is p = f·n² + j·n + i; reference weight w_p, mass share m_p,
+  // Σ_a N_a/ρ_a (its slave part of 1/μ_p·w_p; ∞ → 0 marks a massless node: no contact).
+  const std::size_t np = faces_.size() * static_cast<std::size_t>(nn_);
+  pointW_.resize(np);
+  pointMass_.resize(np);
+  pointSlaveInv_.resize(np);
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    const std::array<Vec3, 4> x = faceX(mesh_.X, faces_[f]);
+    for (int q = 0; q < nn_; ++q) {
+      const double xi = gx_[q % n_], eta = gx_[q / n_];
+      const std::size_t p = f * static_cast<std::size_t>(nn_) + static_cast<std::size_t>(q);
+      pointW_[p] = gw_[q % n_] * gw_[q / n_] * areaJacobian(x, xi, eta);
+      const std::array<double, 4> N = shape(xi, eta);
+      double inv = 0;
+      bool massless = false;
+      for (int a = 0; a < 4; ++a) {
+        const double rho = faceRho_[4 * f + a];
+        if (rho > 0)
+          inv += N[a] / rho;
+        else if (N[a] != 0)
+          massless = true;
+      }
+      pointMass_[p] = massless ? 0.0 : pointW_[p] * faceMassRho_[f];
+      pointSlaveInv_[p] = inv;
+    }
+  }
+  candStart_.assign(np + 1, 0);
+  for (const SurfaceSegment& f : faces_)
+    for (int a : f.nodes) passNodes_.push_back(a);
+  for (const SurfaceSegment& sg : segs_)
+    for (int a : sg.nodes) passNodes_.push_back(a);
+  std::sort(passNodes_.begin(), passNodes_.end());
+  passNodes_.erase(std::unique(passNodes_.begin(), passNodes_.end()), passNodes_.end());
+}
+
+Vec3 FaceToSegmentPass::pointPosition(const fe::State& s, int p) const {
+  const SurfaceSegment& f = faces_[static_cast<std::size_t>(p / nn_)];
+  const std::array<double, 4> N = shape(pointXi(p), pointEta(p));
+  Vec3 x = Vec3::Zero();
+  for (int a = 0; a < 4; ++a) x += N[a] * at(s.x, f.nodes[a]);
+  return x;
+}
+
+void FaceToSegmentPass::search(const fe::State& s) {
+  grid_.build(segs_, s.x, margin_);
+  // Candidates: segments whose inflated box holds the point, other than those sharing a node
+  // with the point's own face.
+  cand_.clear();
+  candStart_[0] = 0;
+  const int np = pointCount();
+  for (int p = 0; p < np; ++p) {
+    const auto& own = faces_[static_cast<std::size_t>(p / nn_)].nodes;
+    grid_.forEachCandidate(pointPosition(s, p), [&](int sg) {
+      bool shares = false;
+      for (int a : segs_[sg].nodes) shares = shares || std::find(own.begin(), own.end(), a) != own.end();
+      if (!shares) cand_.push_back(sg);
+    });
+    candStart_[p + 1] = static_cast<int>(cand_.size());
+  }
+  budget_ = margin_;
+  stepsToSearch_ = spec_.max_search_interval;
+}
+
+Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& live, double dt0, double dt_avg,
+                              int* active, double* max_depth, double* elastic, double* dissipated) {
+  // Search bookkeeping as NodeToSegmentPass (a point moves no faster than its face's nodes).
+  double vmax = 0;
+  for (int v : passNodes_) vmax = std::max(vmax, at(s.v, v).norm());
+  budget_ -= 2.0 * vmax * (s.dt > 0 ? s.dt : 0.0);
+  const bool first = !searched_;
+  if (!searched_ || budget_ <= 0 || --stepsToSearch_ <= 0) {
+    search(s);
+    searched_ = true;
+  }
+  const int np = pointCount();
+  if (first) depth0_.assign(static_cast<std::size_t>(np), 0.0);
+  Vec3 resultant = Vec3::Zero();
+  const double inv_dt0_sq = 1.0 / (dt0 * dt0);
+  for (int p = 0; p < np; ++p) {
+    const std::size_t f = static_cast<std::size_t>(p / nn_);
+    const SurfaceSegment& face = faces_[f];
+    // A point of an eroded slave element (or of dead nodes) leaves the contact.
+    if (!s.blocks[face.block].status.empty() && s.blocks[face.block].status[face.element] != 0) continue;
+    if (!(live[face.nodes[0]] && live[face.nodes[1]] && live[face.nodes[2]] && live[face.nodes[3]])) continue;
+    const std::array<double, 4> Ns = shape(pointXi(p), pointEta(p));
+    Vec3 xp = Vec3::Zero(), vs = Vec3::Zero();
+    for (int a = 0; a < 4; ++a) {
+      xp += Ns[a] * at(s.x, face.nodes[a]);
+      vs += Ns[a] * at(s.v, face.nodes[a]);
+    }
+    int best = -1;
+    double bestDepth = 0;
+    SegmentProjection bestProj;
+    for (int q = candStart_[p]; q < candStart_[p + 1]; ++q) {
+      const SurfaceSegment& sg = segs_[cand_[q]];
+      if (!s.blocks[sg.block].status.empty() && s.blocks[sg.block].status[sg.element] != 0) continue;
+      const SegmentProjection pr = projectOnSegment(faceX(s.x, sg), xp);
+      if (std::fabs(pr.xi) > 1 + 1e-6 || std::fabs(pr.eta) > 1 + 1e-6) continue;
+      const double depth = -(xp - pr.point).dot(pr.normal);
+      if (depth > 0.5 * segMinEdge_[cand_[q]]) continue;
+      if (best < 0 || std::fabs(depth) < std::fabs(bestDepth)) {
+        best = cand_[q];
+        bestDepth = depth;
+        bestProj = pr;
+      }
+    }
+    // Initial penetration per point (IGNORE = 1), as NodeToSegmentPass.
+    const double raw = best >= 0 ? bestDepth : 0.0;
+    double& d0 = depth0_[static_cast<std::size_t>(p)];
+    if (first) {
+      if (spec_.track_initial_penetration && raw > 0) {
+        d0 = raw;
+        ++initialCount_;
+        initialMax_ = std::max(initialMax_, raw);
+      }
+    } else {
+      d0 = std::min(d0, std::max(raw, 0.0));
+    }
+    bestDepth = raw - d0;
+    if (best < 0 || !(bestDepth > 0)) continue;
+    const double ms = pointMass_[p];
+    if (!(ms > 0)) continue;  // a massless slave node under the point
+    const SurfaceSegment& sg = segs_[best];
+    // Master share m̄_p = w_p ρ_g (the segment's element); 1/μ_p = (Σ_a N_a/ρ_a + Σ_b N_b/ρ_b)/w_p
+    // with the nodal-partition densities ρ_a = m_a/A_a (header, CAP).
+    const double w = pointW_[p];
+    double inv = pointSlaveInv_[p];
+    bool massless = false;
+    Vec3 vm = Vec3::Zero();
+    for (int b = 0; b < 4; ++b) {
+      const double Nb = bestProj.N[b], rho = segRho_[4 * static_cast<std::size_t>(best) + b];
+      vm += Nb * at(s.v, sg.nodes[b]);
+      if (Nb == 0) continue;
+      if (rho > 0)
+        inv += Nb / rho;
+      else
+        massless = true;
+    }
+    if (massless) continue;
+    const double mm = w * segMassRho_[static_cast<std::size_t>(best)], mu_pair = w / inv;
+    const double m = std::min({ms, mm, mu_pair / spec_.soft_scale});
+    if (!(m > 0)) continue;
+    // k_p = SOFSCL·min(m_p, m̄_p)/dt₀², capped at μ_p/dt₀²; c = 2ζ√(k_p m_p).
+    const double kp = spec_.soft_scale * m * inv_dt0_sq;
+    const double cd = 2.0 * spec_.damping_ratio * std::sqrt(kp * ms);
+    const Vec3& n = bestProj.normal;
+    const Vec3 v_rel = vs - vm;
+    const double rate = -n.dot(v_rel);
+    const double fn = std::max(0.0, kp * bestDepth + cd * rate);
+    Vec3 ft = Vec3::Zero();
+    const Vec3 v_t = v_rel - n.dot(v_rel) * n;
+    const double slip = v_t.norm();
+    if (spec_.mu_static > 0 && slip > 0 && fn > 0) {
+      const double mu = spec_.mu_dynamic + (spec_.mu_static - spec_.mu_dynamic) * std::exp(-spec_.decay_s_per_m * slip);
+      ft = -std::min(mu * fn, m * slip / dt_avg) / slip * v_t;
+    }
+    const Vec3 F = fn * n + ft;
+    for (int d = 0; d < 3; ++d)
+      for (int a = 0; a < 4; ++a) {
+        s.fExt[3 * face.nodes[a] + d] += Ns[a] * F[d];
+        s.fExt[3 * sg.nodes[a] + d] -= bestProj.N[a] * F[d];
+      }
     resultant -= F;
     ++*active;
     *max_depth = std::max(*max_depth, bestDepth);

@@ -49,6 +49,46 @@
 // master), as LS-DYNA's two-way surface-to-surface contact. Segments of eroded elements and
 // nodes whose elements have all eroded leave the contact; faces newly exposed by erosion are not
 // added (a documented limitation).
+//
+// SEGMENT-BASED OPTION (slave_points = SlavePoints::kFaceGauss; default kNodes above, unchanged).
+// Why: a coarse slave face pressed by a finer or narrower master (the hybrid body's 26–30 mm heart
+// faces under the thoracic wall, models/organs/README.md "Impacts with the organ contacts") is
+// touched node-to-segment only where one of its 4 NODES lies inside a master face: the whole load
+// of the face pair goes onto 1–3 nodes, and a master face under the slave face's middle passes
+// through it unseen. Here the slave side's contact points are the n×n Gauss points (n =
+// face_gauss_order, 2 by default) of the slave part's boundary quads, each projected on the
+// master segments exactly as a node is (same search, depth limit, nearest face, IGNORE = 1
+// tracking per point), the point-force F_p distributed to the slave face's nodes by
+// +N_a(ξ_p) F_p and to the master nodes by −N_b(ξ̄_p) F_p (ξ̄_p the projection): Σ = 0 exactly
+// in exact arithmetic (Σ N = 1). This is the Gauss-point ("segment-to-segment without
+// segmentation") contact of Zavarise & De Lorenzis, Comput. Methods Appl. Mech. Engrg. 198
+// (2009) 3428–3451 and of LS-DYNA's SOFT=2 segment-based penalty in spirit (not its pair
+// search); a mortar contact (Puso & Laursen 2004) would integrate over the exact overlap
+// segmentation and pass the patch test to round-off: not done.
+// STIFFNESS (the node version's SOFT=1 rule, shared out by area). A face f of hex e carries the
+// part of e's mass lumped at its 4 nodes (equal split, MeshBuilder::build), ρ_f = (ρ_e V₀,e/2)/A_f
+// per unit area [kg/m²] (reference configuration). A point's slave mass is m_p = w_p ρ_f, its
+// master mass m̄_p = w_p ρ_g (g the master segment it projects on; w_p = Gauss weight ×
+// |x_ξ × x_η| in the REFERENCE configuration: mass shares must not grow when a face stretches),
+// and k_p = SOFSCL·min(m_p, m̄_p)/dt₀². So on matching meshes of one density a flat slave face
+// region pressed into a flat master gets Σ_p k_p = Σ_a SOFSCL·m_a/dt₀² (Σ_p m_p = Σ_f ρ_e V_e/2
+// = the nodes' lumped mass from those elements), today's node-to-segment total, edges included
+// (each of a block-face node's elements has a face in that block face). Not the node version
+// where the meshes differ: node-to-segment takes min(m_s, MEAN master nodal mass), so its k
+// falls with a finer master; here the master share is per area, mesh-independent. Added nodal
+// masses (fluid cavities, point masses, mass scaling) do not raise k (element masses only).
+// CAP (ω·dt₀ ≤ 1 as the node version, with the real nodal masses): each surface node's mass is
+// partitioned over its boundary faces' points by area, ρ_a = m_a/A_a with A_a = Σ_faces ∫ N_a dA
+// (n×n rule), the point claiming m_a·w_p N_a/A_a of node a; the point is a two-sided oscillator
+// between those shares, along the normal 1/μ_p = Σ_a N_a²/(m_a w_p N_a/A_a) + Σ_b (same, master)
+// = (Σ_a N_a/ρ_a + Σ_b N_b/ρ_b)/w_p, and k_p ≤ μ_p/dt₀² (binds for a node much lighter per area
+// than its elements say, e.g. a mass-reduced node). A point touching a massless node with
+// N > 0 takes no contact.
+// Damping c = 2ζ√(k_p m_p), Coulomb friction with the one-step slip cap min(m_p, m̄_p)·|v_t|/dt,
+// the relative velocity Σ N_a v_a − Σ N_b v_b: as the node version. Master segments that share a
+// node with the slave face are not its candidates (self- or shared-node contact). A point of an
+// eroded slave element leaves the contact. InterfaceResult::active_nodes counts active POINTS.
+// `symmetric` runs the second pass face-based too.
 #pragma once
 
 #include <array>
@@ -62,6 +102,12 @@
 #include "deformable/state.h"
 
 namespace costa::couplings {
+
+/// The slave side's contact points (see "SEGMENT-BASED OPTION" above).
+enum class SlavePoints {
+  kNodes,      ///< node-to-segment: the slave part's boundary nodes (default)
+  kFaceGauss,  ///< segment-based: the face_gauss_order² Gauss points of its boundary quads
+};
 
 struct SurfaceContactSpec {
   std::string name;
@@ -78,6 +124,10 @@ struct SurfaceContactSpec {
   /// to the current depth as the node backs out, never grows); false = the full penalty k·δ
   /// acts from t = 0 (pushes initially penetrating nodes out with up to ~(√SOFSCL/dt)·δ₀ speed).
   bool track_initial_penetration = true;
+  /// kNodes (default): node-to-segment. kFaceGauss: segment-based (header), for a coarse slave
+  /// face against a finer or narrower master.
+  SlavePoints slave_points = SlavePoints::kNodes;
+  int face_gauss_order = 2;  ///< n of the n×n Gauss rule per slave face (kFaceGauss), 1..4
 };
 
 /// Boundary quads of the hexes of `part` (faces used by one element), outward normals.
@@ -139,6 +189,52 @@ public:
   /// (track_initial_penetration; both 0 before the first step).
   int initialPenetrationCount() const { return initialCount_; }
   double maxInitialPenetration() const { return initialMax_; }
+};
+
+/// One segment-based interface pass (slave_points = kFaceGauss): the Gauss points of the slave
+/// faces → master segments (header, "SEGMENT-BASED OPTION"). The same apply() contract as
+/// NodeToSegmentPass (`active` counts points).
+class FaceToSegmentPass {
+public:
+  FaceToSegmentPass(const fe::Mesh& mesh, std::vector<SurfaceSegment> slave_faces,
+                    std::vector<SurfaceSegment> segments, const SurfaceContactSpec& spec);
+  Vec3 apply(fe::State& s, const std::vector<std::uint8_t>& live, double dt0, double dt_avg, int* active,
+             double* max_depth, double* elastic = nullptr, double* dissipated = nullptr);
+
+  int pointCount() const { return static_cast<int>(pointMass_.size()); }
+  /// Point p's slave face (index into the slave faces), its (ξ, η), reference weight w_p [m²],
+  /// slave mass share m_p [kg].
+  int pointFace(int p) const { return p / nn_; }
+  double pointXi(int p) const { return gx_[(p % nn_) % n_]; }
+  double pointEta(int p) const { return gx_[(p % nn_) / n_]; }
+  double pointWeight(int p) const { return pointW_[p]; }
+  double pointMass(int p) const { return pointMass_[p]; }
+  int initialPenetrationCount() const { return initialCount_; }
+  double maxInitialPenetration() const { return initialMax_; }
+
+private:
+  void search(const fe::State& s);
+  Vec3 pointPosition(const fe::State& s, int p) const;
+
+  const fe::Mesh& mesh_;
+  std::vector<SurfaceSegment> faces_, segs_;
+  SurfaceContactSpec spec_;
+  int n_ = 2, nn_ = 4;
+  std::array<double, 4> gx_{}, gw_{};  ///< 1-D Gauss abscissae and weights (n_ used)
+  double margin_ = 0;
+  std::vector<double> faceRho_, segRho_;  ///< ρ_a = m_a/A_a at each face's / segment's 4 nodes [kg/m²] (cap)
+  std::vector<double> faceMassRho_, segMassRho_;  ///< ρ_f = (ρ_e V_e/2)/A_f per face / segment [kg/m²]
+  std::vector<double> pointW_, pointMass_, pointSlaveInv_;  ///< w_p [m²], m_p [kg], Σ N_a/ρ_a [m²/kg]
+  std::vector<int> candStart_, cand_;
+  long stepsToSearch_ = 0;
+  double budget_ = 0;
+  bool searched_ = false;
+  std::vector<int> passNodes_;
+  SegmentGrid grid_;
+  std::vector<double> segMinEdge_;
+  std::vector<double> depth0_;
+  int initialCount_ = 0;
+  double initialMax_ = 0;
 };
 
 }  // namespace costa::couplings

@@ -2,7 +2,7 @@
 # the default test command): the fine-mesh Hertz sphere.
 add_executable(costa_couplings_tests
   test_tied.cpp test_contact.cpp test_surface_contact.cpp test_tied_contact.cpp test_hertz.cpp
-  test_interpenetration.cpp)
+  test_interpenetration.cpp test_segment_contact.cpp)
 target_link_libraries(costa_couplings_tests PRIVATE costa_couplings GTest::gtest_main costa_warnings)
 target_compile_definitions(costa_couplings_tests PRIVATE
   COSTA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" COSTA_BINARY_DIR="${CMAKE_BINARY_DIR}")
