@@ -61,7 +61,21 @@
 // Mass. The fluid mass ρ·V₀ goes onto the surface nodes in proportion to their area share:
 // each split triangle (p, q, m) gives half its area to p and half to q, so
 //   m_a = ρ V₀ · A_a / Σ_b A_b,   A_a = ½ Σ_{triangles with edge node a} A_tri    [kg]
-// (a flat rectangle: ¼ of its area to each corner). Σ_a m_a = ρ V₀ exactly.
+// (a flat rectangle: ¼ of its area to each corner). Σ_a m_a = ρ V₀ exactly. This is our choice
+// (LS-DYNA's card has a density RO for V₀ = m/ρ; where its mass sits is not in the sources
+// found). It is exact for rigid motions of the fluid; for a uniform breathing of a sphere the
+// fluid's kinetic energy is (3/5)·½ M u_R² (radial flow u = u_R r/R), so surface lumping
+// overstates the breathing mode's inertia by 5/3 (its frequency is √(3/5) ≈ 0.77 of that
+// mode with a distributed fluid mass). No fluid inertia beyond this (no sloshing, no waves).
+//
+// Energy measure near the bound. The cavity is one stiff mode; an impulsive load can put most
+// of the energy in it. Central differences conserve a modified energy, and the solver's measure
+// ½ m v̄² + E(xⁿ) of a mode with ω dt near 2 swings by O((ω dt/2)²)·its energy (at the first
+// step of a velocity impulse, E(x¹) = (ω dt)² · ½ m v₀²): not an instability, but the energy
+// balance and its blow-up check see it. Lower SolverOptions::dtSafety (or damp the mode) if the
+// check trips on a cavity. Cost (serial): 66 µs per internalForces of a 600-quad cavity alone
+// (54 µs volume + gradient) measured on the shared 2-core machine at load average 7, so
+// roughly 15–20 µs on an idle core; a heart cavity has a few hundred quads.
 #pragma once
 
 #include <cstdint>
