@@ -1,4 +1,5 @@
-// costa/couplings/surface_contact.h — node-to-segment contact between deformable surfaces.
+// costa/couplings/surface_contact.h — node-to-segment (and, as an option, segment-based) contact
+// between deformable surfaces.
 //
 // Slave FE nodes against master segments: the bilinear quadrilateral boundary faces of a part's
 // hexes (faces used by one element only, oriented outward by the LS-DYNA node order).
@@ -60,11 +61,14 @@
 // master segments exactly as a node is (same search, depth limit, nearest face, IGNORE = 1
 // tracking per point), the point-force F_p distributed to the slave face's nodes by
 // +N_a(ξ_p) F_p and to the master nodes by −N_b(ξ̄_p) F_p (ξ̄_p the projection): Σ = 0 exactly
-// in exact arithmetic (Σ N = 1). This is the Gauss-point ("segment-to-segment without
-// segmentation") contact of Zavarise & De Lorenzis, Comput. Methods Appl. Mech. Engrg. 198
-// (2009) 3428–3451 and of LS-DYNA's SOFT=2 segment-based penalty in spirit (not its pair
-// search); a mortar contact (Puso & Laursen 2004) would integrate over the exact overlap
-// segmentation and pass the patch test to round-off: not done.
+// in exact arithmetic (Σ N = 1). This is a Gauss-point segment-to-segment penalty contact
+// without segmentation (the idea of Zavarise & Wriggers, "A segment-to-segment contact strategy",
+// Math. Comput. Modelling 28 (1998) 497–515; LS-DYNA's SOFT=2 segment-based contact in spirit,
+// not its pair search); one-pass node-to-segment penalty contact fails the contact patch test
+// (Zavarise & De Lorenzis, Int. J. Numer. Meth. Engng 79 (2009) 379–416), this passes it only
+// approximately (tests/couplings/test_segment_contact.cpp: 1.6 % pressure spread for a finer
+// slave, 31 % for a coarser slave at n = 2, 4.5 % at n = 4); a mortar contact (Puso & Laursen,
+// CMAME 193 (2004) 601–629) would integrate over the exact overlap segmentation: not done.
 // STIFFNESS (the node version's SOFT=1 rule, shared out by area). A face f of hex e carries the
 // part of e's mass lumped at its 4 nodes (equal split, MeshBuilder::build), ρ_f = (ρ_e V₀,e/2)/A_f
 // per unit area [kg/m²] (reference configuration). A point's slave mass is m_p = w_p ρ_f, its

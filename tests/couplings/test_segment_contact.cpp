@@ -32,7 +32,7 @@ Vec3 nodeF(const fe::State& s, int i) { return Vec3(s.fExt[3 * i], s.fExt[3 * i 
 const double kG = 1 / std::sqrt(3.0);  // 2×2 Gauss abscissa
 
 // ---- The contact patch test (Taylor & Papadopoulos, Int. J. Numer. Meth. Engng 29 (1991)
-// 1435–1457; Zavarise & De Lorenzis, CMAME 198 (2009) 3428–3451): two elastic blocks (ν = 0,
+// 1435–1457; Zavarise & De Lorenzis, Int. J. Numer. Meth. Engng 79 (2009) 379–416): two elastic blocks (ν = 0,
 // lateral dofs fixed, so the exact solution is the uniform σ_zz = −p), NON-matching meshes
 // in the contact plane, the slave (upper) block's top loaded by a uniform pressure p, the master
 // block's bottom fixed. In equilibrium (dynamic relaxation: every velocity × (1 − 0.05) per
