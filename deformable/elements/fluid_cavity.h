@@ -56,7 +56,11 @@
 // mesh size: for a sphere of radius R with the fluid's mass alone on its nodes ω = 3c/R,
 // c = √(K/ρ) (dt = 2R/(3c), 13.5 µs for R = 3 cm of K = 2.2 GPa, ρ = 1000). With the wall's
 // own stiffness the coupled bound can be shorter than min(element, cavity) (the eigenvalues of
-// a sum are bounded by the sum): the safety factor covers it when one of the two dominates.
+// a sum are bounded by the sum). Measured (test WallAndCavityTogetherAreStableAtTheDefault-
+// Safety): a fluid-filled shell box whose wall step is swept across the cavity's bound (wall
+// step 1.35, 0.93, 0.60 × the cavity's) runs stably at dtSafety 0.9 (max |v| 4.4–4.6 m/s for a
+// 2 m/s squeeze); at 1.0 (a ν = 0.3 wall, not in the tests) it diverged where the cavity
+// controls or the two were within ~1.5×.
 //
 // Mass. The fluid mass ρ·V₀ goes onto the surface nodes in proportion to their area share:
 // each split triangle (p, q, m) gives half its area to p and half to q, so

@@ -677,6 +677,30 @@ TEST(FluidCavity, ShellBoxConservesEnergyMomentumAndIsThreadIndependent) {
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(P[d], 0, 1e-9 * pScale);
 }
 
+TEST(FluidCavity, WallAndCavityTogetherAreStableAtTheDefaultSafety) {
+  // The element and cavity bounds are separate estimates (the eigenvalues of a sum are bounded
+  // by the sum): sweep the wall's modulus so its step crosses the cavity's (wall step / cavity
+  // bound 1.35, 0.93, 0.60) and run the squeeze at dtSafety 0.9.
+  for (double E : {8e7, 1.7e8, 4e8}) {
+    const ShellBox sb = makeShellBox(6, E);
+    SolverOptions o;
+    // The impulsive squeeze at ω dt ≈ 1.8 swings the energy measure by several times the
+    // energy within 3 steps (fluid_cavity.h, "Energy measure near the bound"): the blow-up
+    // check would stop a sound run, so stability is judged by the velocities here.
+    o.energyBlowupFraction = std::numeric_limits<double>::infinity();
+    ExplicitSolver solver(sb.mesh, sb.loads, o);
+    State s = solver.initialState();
+    double vmax = 0;
+    while (s.time < 3e-3) {
+      solver.step(s);
+      for (double v : s.v) vmax = std::max(vmax, std::fabs(v));
+    }
+    EXPECT_LT(vmax, 3 * 2.0) << "wall E " << E;  // 2 m/s squeeze; an unstable mode grows
+    std::printf("wall E %.3g Pa: %ld steps, element/cavity bound %.3g, max |v| %.3g m/s\n", E,
+                s.steps, s.controlling.elementDt / s.cavities[0].dt, vmax);
+  }
+}
+
 // --- a hollow hex box: the cavity against a core of near-incompressible hexes ---------------
 /// A cube of 4×4×4 hex cells (edge L), the outer layer a soft elastic wall; the inner 2×2×2
 /// cells either blood-like hex8_sri elements (K = 2.2 GPa, ν = 0.4999, as models/organs'
