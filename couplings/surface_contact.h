@@ -92,7 +92,11 @@
 // the relative velocity Σ N_a v_a − Σ N_b v_b: as the node version. Master segments that share a
 // node with the slave face are not its candidates (self- or shared-node contact). A point of an
 // eroded slave element leaves the contact. InterfaceResult::active_nodes counts active POINTS.
-// `symmetric` runs the second pass face-based too.
+// `symmetric` runs the second pass face-based too. COST: n² points per slave face, each
+// projected on its candidates every step as a node is: about n² × the node version's contact
+// work (closed surfaces have about as many faces as nodes); in the coarse hybrid body's
+// viano-thorax impact (organ contacts only) 3.7× the node version's wall time at n = 2, 5× at
+// n = 3 (shared machine, indicative).
 #pragma once
 
 #include <array>
