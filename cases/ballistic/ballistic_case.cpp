@@ -138,12 +138,7 @@ void readBallisticSettings(Settings& s, BallisticSpec& spec) {
   spec.contact_curves_file = s.text("contact_curves_file", spec.contact_curves_file);
   spec.model_file = s.text("model_file", spec.model_file);
   spec.postures_file = s.text("postures_file", spec.postures_file);
-  spec.organs = s.boolean("organs", spec.organs);
-  spec.cavity = s.text("cavity", spec.cavity);
-  spec.organ_wall_fit = s.boolean("organ_wall_fit", spec.organ_wall_fit);
-  spec.organ_contact = s.boolean("organ_contact", spec.organ_contact);
-  if (spec.cavity != "thesis" && spec.cavity != "filled")
-    throw InputError("--set cavity: expected thesis or filled, got `" + spec.cavity + "`");
+  readHybridBodyKeys(s, spec);  // the HybridBodyKeys (cases/harness/body_keys.h)
   spec.fe_contact_soft_scale = s.number("fe_contact_soft_scale", spec.fe_contact_soft_scale);
   spec.fe_contact_damping_ratio = s.number("fe_contact_damping_ratio", spec.fe_contact_damping_ratio);
   spec.contour_interval_s = s.number("contour_interval_s", spec.contour_interval_s);

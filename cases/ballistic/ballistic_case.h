@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "cases/harness/body_keys.h"
 #include "cases/harness/options.h"
 #include "models/body/hybrid_body.h"
 #include "src/core/json_file.h"
@@ -50,7 +51,7 @@ std::vector<BallisticCondition> readBallisticConditions(const std::string& path)
 /// The names, in file order (for --condition and costa validate).
 std::vector<std::string> ballisticConditionNames(const std::string& path = "");
 
-struct BallisticSpec {
+struct BallisticSpec : HybridBodyKeys {
   std::string condition = "bir140-20";
   double speed_m_per_s = 0;            ///< 0: the condition's speed
   double end_time_s = 0.01;
@@ -77,10 +78,8 @@ struct BallisticSpec {
   // Hybrid body only (same key names as the pendulum's hybrid run):
   // Hybrid body with a deformable thorax (keys as the pendulum's and the sled's; defaults =
   // models/body's BodyOptions, so a default the body model changes reaches the case):
-  bool organs = models::BodyOptions{}.organs;                  ///< false: the thorax without its contents
-  std::string cavity = models::BodyOptions{}.cavity;           ///< BodyOptions::cavity: thesis | filled
-  bool organ_wall_fit = models::BodyOptions{}.organ_wall_fit;  ///< BodyOptions::organ_wall_fit
-  bool organ_contact = models::BodyOptions{}.organ_contact;    ///< BodyOptions::organ_contact (needs organ_wall_fit)
+  // organs, cavity, organ_wall_fit, organ_contact, shoulder_fe_bones, organ_heart_*, organ_glue_max_gap_m:
+  // the HybridBodyKeys base (cases/harness/body_keys.h).
   /// Projectile vs FE skin: SOFSCL. 0.025, not the LS-DYNA default 0.1 the pendulum uses: the
   /// soft penalty's node hit lasts ~π/√SOFSCL steps (couplings/coupled_simulation.h), and at 0.1
   /// the 40 g / 60 m/s projectile's first hit on the coarse skin took 8 steps; at 0.025 it takes

@@ -315,10 +315,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
   settings["contact_damping_scale"] = spec.damping_scale;
   settings["fe_contact_soft_scale"] = spec.fe_contact_soft_scale;
   settings["fe_contact_damping_ratio"] = spec.fe_contact_damping_ratio;
-  settings["organs"] = spec.organs;
-  settings["cavity"] = spec.cavity;
-  settings["organ_wall_fit"] = spec.organ_wall_fit;
-  settings["organ_contact"] = spec.organ_contact;
+  addHybridBodyKeys(settings, spec);
   Json defs = Json::array();
   for (const auto& s : spec.deformable) defs.push_back(s);
   settings["deformable"] = defs;
@@ -327,10 +324,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
   summary["settings"] = settings;
   summary["mass_kg"] = hc.bodyMass();
   summary["body"] = hc.bodyReport();
-  summary["organs"] = spec.organs;
-  summary["cavity"] = spec.cavity;
-  summary["organ_wall_fit"] = spec.organ_wall_fit;
-  summary["organ_contact"] = spec.organ_contact;
+  addHybridBodyKeys(summary, spec);
   summary["projectile"] = {{"mass_kg", m_p},
                            {"material", "rigid PVC"},
                            {"diameter_m", cond.diameter_m},

@@ -6,6 +6,7 @@ add_library(costa_case_harness STATIC
   skeleton_contact.cpp
   vtk_frames.cpp
   hybrid_case.cpp
+  body_keys.cpp
   contact_curves.cpp
   sensors.cpp)
 target_link_libraries(costa_case_harness

@@ -47,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "cases/harness/body_keys.h"
 #include "models/body/hybrid_body.h"
 #include "rigid/contact/contact_model.h"
 #include "src/core/json_file.h"
@@ -62,9 +63,8 @@ struct HybridCaseOptions {
 };
 
 /// The body options a case spec gives the hybrid body: the fields every hybrid case spec
-/// (PendulumSpec, SledSpec, BallisticSpec) carries under the same names (resolution,
-/// deformable, gravity, threads, organs, cavity, organ_wall_fit, organ_contact), with the
-/// posture and postures file the case resolved.
+/// carries under the same names (resolution, deformable, gravity, threads) and its
+/// HybridBodyKeys (cases/harness/body_keys.h), with the posture and postures file the case resolved.
 template <class CaseSpec>
 models::BodyOptions hybridBodyOptions(const CaseSpec& spec, const std::string& posture,
                                       const std::string& postures_file) {
@@ -75,10 +75,7 @@ models::BodyOptions hybridBodyOptions(const CaseSpec& spec, const std::string& p
   bo.postures_file = postures_file;
   bo.gravity = spec.gravity;
   bo.threads = spec.threads;
-  bo.organs = spec.organs;
-  bo.cavity = spec.cavity;
-  bo.organ_wall_fit = spec.organ_wall_fit;
-  bo.organ_contact = spec.organ_contact;
+  applyHybridBodyKeys(spec, bo);  // the spec is a HybridBodyKeys
   return bo;
 }
 

@@ -56,7 +56,8 @@ ChestBand::ChestBand(ChestBandSpec spec, const std::vector<double>& X) : spec_(s
     throw InputError(where + "the impact direction is (nearly) normal to the band's plane");
   u_.normalize();
   w_ = n_.cross(u_);
-  if (spec_.has_aim) w_aim_ = w_.dot(spec_.aim_point_G - nodeAt(X, spec_.nodes[static_cast<std::size_t>(spec_.reference)]));
+  const SensorVec3 ref0 = nodeAt(X, spec_.nodes[static_cast<std::size_t>(spec_.reference)]);
+  if (spec_.has_aim) w_aim_ = w_.dot(spec_.aim_point_G - ref0);
   contour_.assign(2 * static_cast<std::size_t>(n), 0.0);
   contour0_ = contour_;
   contour_max_ = contour_;
@@ -64,6 +65,57 @@ ChestBand::ChestBand(ChestBandSpec spec, const std::vector<double>& X) : spec_(s
   contour_at_t_.assign(spec_.contour_times_s.size(), -1.0);
   evaluate(X, initial_, contour0_);
   use_aim_ = spec_.has_aim && std::isfinite(initial_.aim_half_width_m);
+  // The aim line is the impact axis only where the axis passes THROUGH the band, i.e. through
+  // the band's strip: the prism of the t = 0 contour extruded ±h along n, h = half the ring's mean
+  // edge length at t = 0 (the ring resolves the surface to an edge; an ASSUMED strip width, not a
+  // measured band width). Along the axis x(s) = p + s·d̂: height over the plane z(s) = z₀ + s·(n·d̂),
+  // z₀ = n·(p − c); in-plane position u(s) = u·(p − x_ref) + s·(u·d̂) on the line w = w_aim, inside
+  // the ring between its first and last crossing [u_lo, u_hi]. Used iff some s has |z(s)| ≤ h and
+  // u(s) ∈ [u_lo, u_hi]. Else the band reads the extent: a band the axis passes far from (rib4 in the
+  // pelvic pendulum: axis horizontal at the hip, 0.4 m below and parallel to the band's plane)
+  // would read the axis's projection onto its plane, a line near the ring's back edge whose
+  // crossing moves by 2–3× the extent's change as the torso turns (measured: viano-pelvis
+  // 9.8 m/s, rib4 band 224 mm, compression 1.95 on a 115 mm edge chord).
+  if (use_aim_) {
+    const SensorVec3 dh = d.normalized();
+    double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, edge = 0;
+    for (int i = 0; i < n; ++i) {
+      const int j = (i + 1) % n;
+      edge += (nodeAt(X, spec_.nodes[static_cast<std::size_t>(j)]) - nodeAt(X, spec_.nodes[static_cast<std::size_t>(i)])).norm();
+      const double ui = contour0_[2 * static_cast<std::size_t>(i)], wi = contour0_[2 * static_cast<std::size_t>(i) + 1] - w_aim_;
+      const double uj = contour0_[2 * static_cast<std::size_t>(j)], wj = contour0_[2 * static_cast<std::size_t>(j) + 1] - w_aim_;
+      if (wi * wj > 0 || wi == wj) continue;
+      const double uc = ui + wi / (wi - wj) * (uj - ui);
+      u_lo = std::min(u_lo, uc);
+      u_hi = std::max(u_hi, uc);
+    }
+    aim_strip_half_m_ = 0.5 * edge / n;
+    const double h = aim_strip_half_m_;
+    const double ud = u_.dot(dh), u0 = u_.dot(spec_.aim_point_G - ref0);  // ud > 0.2 (checked above)
+    double s_lo = (u_lo - u0) / ud, s_hi = (u_hi - u0) / ud;              // inside the ring
+    const double nd = n_.dot(dh), z0 = n_.dot(spec_.aim_point_G - c);
+    bool through = false;
+    if (std::fabs(nd) < 1e-12) {
+      through = std::fabs(z0) <= h;
+      aim_plane_distance_m_ = std::fabs(z0);
+    } else {
+      const double sa = (-h - z0) / nd, sb = (h - z0) / nd;  // inside the strip
+      s_lo = std::max(s_lo, std::min(sa, sb));
+      s_hi = std::min(s_hi, std::max(sa, sb));
+      through = s_lo <= s_hi;
+      // Height of the axis over the plane where it is in the ring's middle (u = (u_lo + u_hi)/2).
+      aim_plane_distance_m_ = std::fabs(z0 + nd * (0.5 * (u_lo + u_hi) - u0) / ud);
+    }
+    if (!through) {
+      use_aim_ = false;
+      aim_note_ = "extent (the impact axis does not pass through the band: it runs " +
+                  std::to_string(static_cast<int>(std::lround(1000 * aim_plane_distance_m_))) +
+                  " mm from the band's plane at the ring, strip ±" +
+                  std::to_string(static_cast<int>(std::lround(1000 * h))) + " mm)";
+    }
+  } else if (spec_.has_aim) {
+    aim_note_ = "extent (the aim line misses the ring)";
+  }
   contour_ = contour0_;
   contour_max_ = contour0_;
   now_ = initial_;
@@ -106,6 +158,8 @@ void ChestBand::update(double t, const std::vector<double>& x) {
   now_.full_deflection_m = initial_.full_width_m - now_.full_width_m;
   const double base = compressionBase_m();
   now_.compression = base > 0 ? now_.deflection_m / base : 0.0;
+  // The struck surface on the impact axis past the spine reference's level (H_a < 0, C > 1).
+  if (use_aim_ && past_reference_t_ < 0 && now_.aim_half_width_m < 0) past_reference_t_ = t;
   if (now_.deflection_m > max_defl_) {
     max_defl_ = now_.deflection_m;
     max_defl_t_ = t;
@@ -361,7 +415,11 @@ Json ChestBand::summary(const std::string& out_dir) const {
           {"initial_half_width_m", initial_.half_width_m},
           {"initial_full_width_m", initial_.full_width_m},
           {"initial_aim_half_width_m", use_aim_ ? Json(initial_.aim_half_width_m) : Json(nullptr)},
-          {"deflection_on", use_aim_ ? "impact axis (aim line)" : "extent (the aim line misses the ring)"},
+          {"deflection_on", use_aim_ ? std::string("impact axis (aim line)") : aim_note_},
+          {"aim_axis_to_band_plane_m", spec_.has_aim && std::isfinite(aim_plane_distance_m_) ? Json(aim_plane_distance_m_)
+                                                                                             : Json(nullptr)},
+          {"aim_strip_half_width_m", spec_.has_aim && aim_strip_half_m_ > 0 ? Json(aim_strip_half_m_) : Json(nullptr)},
+          {"struck_surface_past_reference_time_s", past_reference_t_ >= 0 ? Json(past_reference_t_) : Json(nullptr)},
           {"compression_base_m", compressionBase_m()},
           {"max_deflection_m", max_defl_},
           {"max_deflection_time_s", max_defl_t_},

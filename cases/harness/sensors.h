@@ -27,6 +27,13 @@
 //                   closed polygon crosses it, linear between nodes) gives H_a = −u_cross and
 //                   D_a = H_a(0) − H_a(t): the approach of the struck surface ON the impact axis
 //                   to the spine reference (Kroell 1971: sternum relative to the spine).
+//                   The aim line is used only when the impact axis passes THROUGH the band's
+//                   strip: the t = 0 contour extruded ±h along n, h = half the ring's mean edge
+//                   length (ASSUMED strip width); otherwise the band reads D_H (a band far from the
+//                   impact, e.g. rib4 in the pelvic pendulum, whose plane the horizontal axis at
+//                   the hip never meets). summary "struck_surface_past_reference_time_s": the first
+//                   time H_a < 0 (C > 1: the struck surface on the axis has passed the spine
+//                   reference's level, a collapse of the wall in front of the spine).
 //   deflection      D = D_a when an aim point is given (and the line crosses), else D_H. The
 //                   extent alone misses a local dent: a flat chest front pushed in by a 152 mm
 //                   disc keeps its extent at the unstruck corners (measured: 1 mm of extent
@@ -57,6 +64,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -136,6 +144,10 @@ private:
   SensorVec3 n_, u_, w_;
   double w_aim_ = 0;
   bool use_aim_ = false;
+  std::string aim_note_ = "extent (no aim line)";  ///< what the deflection is on when not the aim line
+  double aim_plane_distance_m_ = std::numeric_limits<double>::quiet_NaN();  ///< axis height over the plane at the ring [m]
+  double aim_strip_half_m_ = 0;  ///< h: half the ring's mean edge length at t = 0 [m]
+  double past_reference_t_ = -1;  ///< first time H_a < 0 (−1: never) [s]
   ChestBandReading initial_, now_;
   std::vector<double> contour_, contour0_, contour_max_;
   std::vector<std::vector<double>> contour_at_;  ///< sized at construction, per contour time

@@ -392,6 +392,14 @@ std::vector<std::string> pendulumSetupNames(const std::string& path) {
   return names;
 }
 
+std::set<std::string> validationDeformable(const PendulumSetup& setup, const std::set<std::string>& deformable) {
+  std::set<std::string> out = deformable;
+  // The struck-side thigh with the pelvis (pendulum_case.h: its rigid ellipsoid in the face).
+  if (setup.region == "pelvis" && deformable.count("pelvis") && (setup.side == "left" || setup.side == "right"))
+    out.insert(setup.side + "_upper_leg");
+  return out;
+}
+
 
 
 // PMHS rib fractures per subject (cases/pendulum/pmhs_rib_fractures.csv) for `setup`:
@@ -939,10 +947,7 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
   if (spec.first_touch_trace_s > 0)
     summary["first_touch"] = first_touch.report(spec.fe_contact_soft_scale, spec.fe_contact_damping_ratio, m_imp, speed);
   if (!substitutions.empty()) summary["substitutions"] = substitutions;
-  summary["organs"] = spec.organs;
-  summary["cavity"] = spec.cavity;
-  summary["organ_wall_fit"] = spec.organ_wall_fit;
-  summary["organ_contact"] = spec.organ_contact;
+  addHybridBodyKeys(summary, spec);
   if (!spec.organs)
     summary["ratings_note"] = "thorax WITHOUT organs (--set organs=false, BodyOptions::organs = false): the wall and "
                               "rib cage alone; the ratings are of that body, not of the full model";
@@ -1075,10 +1080,7 @@ void readPendulumSettings(Settings& s, PendulumSpec& spec) {
   spec.postures_file = s.text("postures_file", spec.postures_file);
   spec.fe_contact_soft_scale = s.number("fe_contact_soft_scale", spec.fe_contact_soft_scale);
   spec.fe_contact_damping_ratio = s.number("fe_contact_damping_ratio", spec.fe_contact_damping_ratio);
-  spec.organs = s.boolean("organs", spec.organs);
-  spec.cavity = s.text("cavity", spec.cavity);
-  spec.organ_wall_fit = s.boolean("organ_wall_fit", spec.organ_wall_fit);
-  spec.organ_contact = s.boolean("organ_contact", spec.organ_contact);
+  readHybridBodyKeys(s, spec);  // the HybridBodyKeys (cases/harness/body_keys.h)
   spec.tti_age_years = s.number("tti_age_years", spec.tti_age_years);
   spec.tti_mass_kg = s.number("tti_mass_kg", spec.tti_mass_kg);
   spec.accelerometer_radius_m = s.number("accelerometer_radius_m", spec.accelerometer_radius_m);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cases/harness/body_keys.h"
 #include "cases/harness/options.h"
 #include "models/body/hybrid_body.h"
 #include "src/core/json_file.h"
@@ -52,7 +53,7 @@ std::vector<PendulumSetup> readPendulumSetups(const std::string& path);
 /// The names, in file order (for --setup).
 std::vector<std::string> pendulumSetupNames(const std::string& path);
 
-struct PendulumSpec {
+struct PendulumSpec : HybridBodyKeys {
   std::string setup = "viano-thorax";
   double speed_m_per_s = 0;            ///< 0: the set-up's first speed
   double end_time_s = 0.08;
@@ -67,10 +68,8 @@ struct PendulumSpec {
   double fe_contact_damping_ratio = 0.1;   ///< impactor vs FE skin: ζ, ASSUMED
   // Hybrid-body sensors (cases/harness/sensors.h), used when the thorax is deformable:
   // Defaults = models/body's BodyOptions (so a default the body model changes reaches the case):
-  bool organs = models::BodyOptions{}.organs;                  ///< BodyOptions::organs (false: empty thorax)
-  std::string cavity = models::BodyOptions{}.cavity;           ///< BodyOptions::cavity: thesis | filled
-  bool organ_wall_fit = models::BodyOptions{}.organ_wall_fit;  ///< BodyOptions::organ_wall_fit (organs fitted in the real wall)
-  bool organ_contact = models::BodyOptions{}.organ_contact;    ///< BodyOptions::organ_contact (needs organ_wall_fit)
+  // organs, cavity, organ_wall_fit, organ_contact, shoulder_fe_bones, organ_heart_*, organ_glue_max_gap_m:
+  // the HybridBodyKeys base (cases/harness/body_keys.h).
   double tti_age_years = 0;                ///< TTI AGE; 0 with 75 kg = the dummy form TTI(d), ASSUMED
   double tti_mass_kg = 75;                 ///< TTI MASS (M_std = 75 kg), ASSUMED
   double accelerometer_radius_m = 0.015;   ///< rib mount: rib nodes within this of the landmark, ASSUMED
@@ -94,6 +93,19 @@ struct PendulumSpec {
   std::string contact_curves_file;     ///< default cases/sled/contact_curves.csv
   std::string model_file, postures_file;
 };
+
+/// The deformable segments `costa validate --deformable LIST` runs set-up `setup` with (the
+/// matrix's per-set-up rule; the pendulum executable itself runs exactly its --deformable):
+/// LIST, plus the struck-side thigh `<side>_upper_leg` for a lateral set-up on the pelvis
+/// (region `pelvis`, side left/right: viano-pelvis) when LIST has the pelvis. Why: with the thigh
+/// rigid, its GEBOD ellipsoid (lateral extent 152 mm, within the 152.4 mm face aimed at the hip
+/// centre) is struck after ≈ 24 mm of pelvic compression and adds +2.3 kN (5.2 m/s, 11 ms) /
+/// +4.8 kN (9.8 m/s, 5 ms) through the rigid contact law; deformable, the thigh's tissue over its
+/// core takes it (thesis 3.6.2: the legs have tissue over a bone core) — measured, coarse, 12 ms:
+/// 6.92 → 5.68 kN and 14.5 → 11.4 kN CFC 180 with thorax, abdomen, pelvis deformable (PMHS
+/// 6.26 ± 1.34 / 11.65 ± 1.55 kN; models/tissue/README.md "Pelvis in viano-pelvis"). Empty LIST
+/// stays empty (the rigid matrix). The added segments are the returned set minus LIST.
+std::set<std::string> validationDeformable(const PendulumSetup& setup, const std::set<std::string>& deformable);
 
 /// Folder of the pendulum data files: $COSTA_CASES_DIR/pendulum if set, else the source tree's.
 std::string pendulumDataDir();

@@ -50,14 +50,9 @@ void readSledSettings(Settings& s, SledSpec& spec) {
   spec.postures_file = s.text("postures_file", spec.postures_file);
   spec.fe_contact_soft_scale = s.number("fe_contact_soft_scale", spec.fe_contact_soft_scale);
   spec.fe_contact_damping_ratio = s.number("fe_contact_damping_ratio", spec.fe_contact_damping_ratio);
-  spec.organs = s.boolean("organs", spec.organs);
-  spec.cavity = s.text("cavity", spec.cavity);
-  spec.organ_wall_fit = s.boolean("organ_wall_fit", spec.organ_wall_fit);
-  spec.organ_contact = s.boolean("organ_contact", spec.organ_contact);
+  readHybridBodyKeys(s, spec);  // the HybridBodyKeys (cases/harness/body_keys.h)
   spec.contour_interval_s = s.number("contour_interval_s", spec.contour_interval_s);
   spec.thesis_results_file = s.text("thesis_results_file", spec.thesis_results_file);
-  if (spec.cavity != "thesis" && spec.cavity != "filled")
-    throw InputError("--set cavity: expected thesis or filled, got `" + spec.cavity + "`");
   if (!(spec.contour_interval_s > 0.0)) throw InputError("--set contour_interval_s: expected > 0 s");
   auto positive = [](double x, const char* key) {
     if (!(x > 0.0) || !std::isfinite(x))
@@ -390,15 +385,9 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   Json defs = Json::array();
   for (const auto& s : spec.deformable) defs.push_back(s);
   settings["deformable"] = defs;
-  settings["organs"] = spec.organs;
-  settings["cavity"] = spec.cavity;
-  settings["organ_wall_fit"] = spec.organ_wall_fit;
-  settings["organ_contact"] = spec.organ_contact;
+  addHybridBodyKeys(settings, spec);
   summary["settings"] = settings;
-  summary["organs"] = spec.organs;
-  summary["cavity"] = spec.cavity;
-  summary["organ_wall_fit"] = spec.organ_wall_fit;
-  summary["organ_contact"] = spec.organ_contact;
+  addHybridBodyKeys(summary, spec);
   summary["mass_kg"] = mass;
   summary["body"] = hc.bodyReport();
   summary["impact_direction"] = "+y (the body's left); plate forces are the force ON the plate along +y";

@@ -12,13 +12,14 @@
 #include <set>
 #include <string>
 
+#include "cases/harness/body_keys.h"
 #include "cases/harness/options.h"
 #include "models/body/hybrid_body.h"
 #include "src/core/json_file.h"
 
 namespace costa::cases {
 
-struct SledSpec {
+struct SledSpec : HybridBodyKeys {
   std::string wall = "nhtsa";          ///< nhtsa (wsu: not yet available)
   double speed_m_per_s = 6.67;         ///< body velocity at impact (Pintar 1997: 6.67, 8.89)
   double end_time_s = 0.150;
@@ -50,10 +51,8 @@ struct SledSpec {
   double fe_contact_damping_ratio = 0.1;  ///< ζ [-], ASSUMED (as the pendulum's impactor)
   // Hybrid body with a deformable thorax (keys as the pendulum's; defaults = models/body's, so a
   // default the body model changes reaches the sled):
-  bool organs = models::BodyOptions{}.organs;                  ///< BodyOptions::organs (false: empty thorax)
-  std::string cavity = models::BodyOptions{}.cavity;           ///< BodyOptions::cavity: thesis | filled
-  bool organ_wall_fit = models::BodyOptions{}.organ_wall_fit;  ///< BodyOptions::organ_wall_fit
-  bool organ_contact = models::BodyOptions{}.organ_contact;    ///< BodyOptions::organ_contact (needs organ_wall_fit)
+  // organs, cavity, organ_wall_fit, organ_contact, shoulder_fe_bones, organ_heart_*, organ_glue_max_gap_m:
+  // the HybridBodyKeys base (cases/harness/body_keys.h).
   double contour_interval_s = 0.01;    ///< chest band contours stored every this [s]
   std::string thesis_results_file;     ///< default cases/sled/thesis_results.csv (Tables 5.3-5.5, 5.7, 5.8)
 };

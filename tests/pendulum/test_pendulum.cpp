@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "cases/pendulum/pendulum_case.h"
@@ -343,6 +344,33 @@ TEST(PendulumThorax, RegressionSixMillisecondsWithoutOrgans) {
   EXPECT_LE(worst_I, 0.02 * I_end) << "impulse curve: worst difference " << worst_I << " N s";
   EXPECT_LE(worst_B, 0.02 * B_peak) << "xiphoid band deflection: worst difference " << worst_B << " m";
   EXPECT_LE(worst_D, 0.02 * D_peak) << "face-to-spine deflection: worst difference " << worst_D << " m";
+}
+
+// costa validate's per-set-up deformable rule: the pelvic set-up (viano-pelvis, struck on the
+// left) adds its struck-side thigh when the pelvis is deformable; no other set-up adds anything;
+// the rigid matrix stays rigid. The case's own end time covers the whole PMHS pelvis traces
+// (Viano 1989, last sample at 60.2 ms, shared/reference/viano1989_lateral_pendulum_traces.csv).
+TEST(Pendulum, ValidationDeformableAddsTheStruckThighToThePelvis) {
+  const std::set<std::string> tap = {"thorax", "abdomen", "pelvis"};
+  bool pelvis_seen = false;
+  for (const PendulumSetup& s : readPendulumSetups(pendulumDataDir() + "/setups.csv")) {
+    const std::set<std::string> got = validationDeformable(s, tap);
+    EXPECT_TRUE(validationDeformable(s, {}).empty()) << s.name;
+    EXPECT_EQ(validationDeformable(s, {"thorax"}), (std::set<std::string>{"thorax"})) << s.name;
+    if (s.name == "viano-pelvis") {
+      pelvis_seen = true;
+      EXPECT_EQ(got, (std::set<std::string>{"thorax", "abdomen", "pelvis", "left_upper_leg"}));
+      EXPECT_EQ(validationDeformable(s, {"pelvis"}), (std::set<std::string>{"pelvis", "left_upper_leg"}));
+    } else {
+      EXPECT_EQ(got, tap) << s.name;
+    }
+  }
+  EXPECT_TRUE(pelvis_seen);
+  PendulumSetup right;
+  right.region = "pelvis";
+  right.side = "right";
+  EXPECT_EQ(validationDeformable(right, {"pelvis"}), (std::set<std::string>{"pelvis", "right_upper_leg"}));
+  EXPECT_GE(PendulumSpec{}.end_time_s, 0.0602);
 }
 
 TEST(Pendulum, BadInputIsAnInputError) {

@@ -1,0 +1,59 @@
+// costa/cases/harness/body_keys.cpp — see body_keys.h.
+#include "cases/harness/body_keys.h"
+
+#include "src/core/error.h"
+
+namespace costa::cases {
+
+void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
+  k.organs = s.boolean("organs", k.organs);
+  k.cavity = s.text("cavity", k.cavity);
+  k.organ_wall_fit = s.boolean("organ_wall_fit", k.organ_wall_fit);
+  k.organ_contact = s.boolean("organ_contact", k.organ_contact);
+  if (s.has("shoulder_fe_bones")) k.shoulder_fe_bones = s.boolean("shoulder_fe_bones", true);
+  k.organ_heart_wall_layers = s.integer("organ_heart_wall_layers", k.organ_heart_wall_layers);
+  k.organ_heart_blood = s.text("organ_heart_blood", k.organ_heart_blood);
+  k.organ_glue_max_gap_m = s.number("organ_glue_max_gap_m", k.organ_glue_max_gap_m);
+  if (k.cavity != "thesis" && k.cavity != "filled")
+    throw InputError("--set cavity: expected thesis or filled, got `" + k.cavity + "`");
+  if (k.organ_heart_wall_layers < 0 || k.organ_heart_wall_layers > 8)
+    throw InputError("--set organ_heart_wall_layers: expected 0 (the resolution's default) to 8, got " +
+                     std::to_string(k.organ_heart_wall_layers));
+  if (k.organ_heart_blood != "solid" && k.organ_heart_blood != "fluid_cavity")
+    throw InputError("--set organ_heart_blood: expected solid or fluid_cavity, got `" + k.organ_heart_blood + "`");
+  if (!(k.organ_glue_max_gap_m >= 0))
+    throw InputError("--set organ_glue_max_gap_m: expected >= 0 m (0: the couplings default)");
+}
+
+void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
+  into["organs"] = k.organs;
+  into["cavity"] = k.cavity;
+  into["organ_wall_fit"] = k.organ_wall_fit;
+  into["organ_contact"] = k.organ_contact;
+  if (k.shoulder_fe_bones)
+    into["shoulder_fe_bones"] = *k.shoulder_fe_bones;
+  else
+    into["shoulder_fe_bones"] = "default";
+  into["organ_heart_wall_layers"] = k.organ_heart_wall_layers;
+  into["organ_heart_blood"] = k.organ_heart_blood;
+  into["organ_glue_max_gap_m"] = k.organ_glue_max_gap_m;
+}
+
+Json hybridBodyKeysJson(const HybridBodyKeys& k) {
+  Json j = Json::object();
+  addHybridBodyKeys(j, k);
+  return j;
+}
+
+void applyHybridBodyKeys(const HybridBodyKeys& k, models::BodyOptions& bo) {
+  bo.organs = k.organs;
+  bo.cavity = k.cavity;
+  bo.organ_wall_fit = k.organ_wall_fit;
+  bo.organ_contact = k.organ_contact;
+  bo.shoulder_fe_bones = k.shoulder_fe_bones;
+  bo.organ_heart_wall_layers = k.organ_heart_wall_layers;
+  bo.organ_heart_blood = k.organ_heart_blood;
+  bo.organ_glue_max_gap_m = k.organ_glue_max_gap_m;
+}
+
+}  // namespace costa::cases

@@ -1,0 +1,48 @@
+// costa/cases/harness/body_keys.h — the models/body BodyOptions keys every hybrid case spec
+// (PendulumSpec, SledSpec, BallisticSpec) takes under the BodyOptions field names, in ONE place:
+// the specs derive from HybridBodyKeys, readHybridBodyKeys reads them from the settings
+// (--set KEY=VALUE / --config), addHybridBodyKeys echoes them into summary.json, and
+// hybridBodyOptions (cases/harness/hybrid_case.h) passes them to the body. A BodyOptions key added
+// for the cases is added here (field, read, echo, pass) and reaches the three cases alike.
+// Defaults are BodyOptions' own, so a default the body owner changes reaches the cases.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "cases/harness/options.h"
+#include "models/body/hybrid_body.h"
+#include "src/core/json_file.h"
+
+namespace costa::cases {
+
+struct HybridBodyKeys {
+  bool organs = models::BodyOptions{}.organs;                  ///< BodyOptions::organs (false: empty thorax)
+  std::string cavity = models::BodyOptions{}.cavity;           ///< BodyOptions::cavity: thesis | filled
+  bool organ_wall_fit = models::BodyOptions{}.organ_wall_fit;  ///< BodyOptions::organ_wall_fit (organs fitted in the real wall)
+  bool organ_contact = models::BodyOptions{}.organ_contact;    ///< BodyOptions::organ_contact (needs organ_wall_fit)
+  /// BodyOptions::shoulder_fe_bones (the FE clavicle and scapula); unset: models/shoulder's default.
+  std::optional<bool> shoulder_fe_bones;
+  int organ_heart_wall_layers = models::BodyOptions{}.organ_heart_wall_layers;  ///< 0: the resolution's default; 1..8
+  std::string organ_heart_blood = models::BodyOptions{}.organ_heart_blood;      ///< solid | fluid_cavity
+  double organ_glue_max_gap_m = models::BodyOptions{}.organ_glue_max_gap_m;     ///< 0: the couplings default [m]
+};
+
+/// Reads the keys from `s` into `keys` (absent: the value already there). `shoulder_fe_bones`
+/// (true/false) is optional: unset leaves BodyOptions::shoulder_fe_bones unset (models/shoulder
+/// ShoulderOptions::fe_bones's default decides). InputError naming the key for a cavity other
+/// than thesis | filled, organ_heart_wall_layers outside 0..8, organ_heart_blood other than
+/// solid | fluid_cavity, organ_glue_max_gap_m < 0, or (Settings) a value of the wrong type.
+void readHybridBodyKeys(Settings& s, HybridBodyKeys& keys);
+
+/// Adds the keys to the JSON object `into` (summary.json and its "settings"); shoulder_fe_bones
+/// is the value set, or the string "default" (models/shoulder decides) when unset.
+void addHybridBodyKeys(Json& into, const HybridBodyKeys& keys);
+
+/// The keys of addHybridBodyKeys as a JSON object.
+Json hybridBodyKeysJson(const HybridBodyKeys& keys);
+
+/// Copies the keys into `bo`.
+void applyHybridBodyKeys(const HybridBodyKeys& keys, models::BodyOptions& bo);
+
+}  // namespace costa::cases

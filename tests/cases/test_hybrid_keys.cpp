@@ -1,0 +1,98 @@
+// The BodyOptions keys of the hybrid case specs (cases/harness/hybrid_case.h readHybridBodyKeys,
+// hybridBodyKeysJson, hybridBodyOptions): the pendulum, the sled and the ballistic case read the
+// same keys under the same names through their own settings readers, and they reach
+// models/body BodyOptions unchanged.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cases/ballistic/ballistic_case.h"
+#include "cases/harness/hybrid_case.h"
+#include "cases/pendulum/pendulum_case.h"
+#include "cases/sled/sled_case.h"
+#include "src/core/error.h"
+
+using namespace costa::cases;
+
+namespace {
+
+void readSettings(Settings& s, PendulumSpec& spec) { readPendulumSettings(s, spec); }
+void readSettings(Settings& s, SledSpec& spec) { readSledSettings(s, spec); }
+void readSettings(Settings& s, BallisticSpec& spec) { readBallisticSettings(s, spec); }
+
+template <class Spec>
+Spec specFrom(const std::vector<std::string>& sets) {
+  Settings s;
+  for (const auto& kv : sets) s.set(kv);
+  Spec spec;
+  readSettings(s, spec);
+  s.rejectUnused();  // every key given was read by the case
+  return spec;
+}
+
+}  // namespace
+
+template <class Spec>
+class CaseBodyKeys : public ::testing::Test {};
+using CaseSpecs = ::testing::Types<PendulumSpec, SledSpec, BallisticSpec>;
+TYPED_TEST_SUITE(CaseBodyKeys, CaseSpecs);
+
+TYPED_TEST(CaseBodyKeys, ShoulderFeBonesUnsetLeavesTheShouldersDefault) {
+  const TypeParam spec = specFrom<TypeParam>({});
+  EXPECT_FALSE(spec.shoulder_fe_bones.has_value());
+  const costa::models::BodyOptions bo = hybridBodyOptions(spec, "standing", "");
+  EXPECT_FALSE(bo.shoulder_fe_bones.has_value());
+  EXPECT_EQ(hybridBodyKeysJson(spec)["shoulder_fe_bones"], "default");
+}
+
+TYPED_TEST(CaseBodyKeys, ShoulderFeBonesSetReachesTheBodyOptions) {
+  for (const bool v : {false, true}) {
+    const TypeParam spec = specFrom<TypeParam>({std::string("shoulder_fe_bones=") + (v ? "true" : "off")});
+    const costa::models::BodyOptions bo = hybridBodyOptions(spec, "standing", "");
+    ASSERT_TRUE(bo.shoulder_fe_bones.has_value());
+    EXPECT_EQ(*bo.shoulder_fe_bones, v);
+    EXPECT_EQ(hybridBodyKeysJson(spec)["shoulder_fe_bones"], v);
+  }
+}
+
+TYPED_TEST(CaseBodyKeys, OrganKeysReachTheBodyOptions) {
+  const TypeParam spec = specFrom<TypeParam>({"organs=false", "cavity=filled", "organ_wall_fit=true", "organ_contact=true"});
+  const costa::models::BodyOptions bo = hybridBodyOptions(spec, "standing", "");
+  EXPECT_FALSE(bo.organs);
+  EXPECT_EQ(bo.cavity, "filled");
+  EXPECT_TRUE(bo.organ_wall_fit);
+  EXPECT_TRUE(bo.organ_contact);
+  const costa::Json j = hybridBodyKeysJson(spec);
+  EXPECT_EQ(j["organs"], false);
+  EXPECT_EQ(j["cavity"], "filled");
+}
+
+TYPED_TEST(CaseBodyKeys, HeartAndGlueKeysReachTheBodyOptions) {
+  const TypeParam d = specFrom<TypeParam>({});
+  const costa::models::BodyOptions b0 = hybridBodyOptions(d, "standing", "");
+  const costa::models::BodyOptions defaults;
+  EXPECT_EQ(b0.organ_heart_wall_layers, defaults.organ_heart_wall_layers);
+  EXPECT_EQ(b0.organ_heart_blood, defaults.organ_heart_blood);
+  EXPECT_EQ(b0.organ_glue_max_gap_m, defaults.organ_glue_max_gap_m);
+  const TypeParam spec =
+      specFrom<TypeParam>({"organ_heart_wall_layers=3", "organ_heart_blood=fluid_cavity", "organ_glue_max_gap_m=0.02"});
+  const costa::models::BodyOptions bo = hybridBodyOptions(spec, "standing", "");
+  EXPECT_EQ(bo.organ_heart_wall_layers, 3);
+  EXPECT_EQ(bo.organ_heart_blood, "fluid_cavity");
+  EXPECT_DOUBLE_EQ(bo.organ_glue_max_gap_m, 0.02);
+  const costa::Json j = hybridBodyKeysJson(spec);
+  EXPECT_EQ(j["organ_heart_wall_layers"], 3);
+  EXPECT_EQ(j["organ_heart_blood"], "fluid_cavity");
+}
+
+TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
+  for (const std::string set : {"shoulder_fe_bones=maybe", "cavity=hollow", "organs=perhaps", "organ_heart_wall_layers=9",
+                                "organ_heart_blood=water", "organ_glue_max_gap_m=-1"}) {
+    try {
+      specFrom<TypeParam>({set});
+      ADD_FAILURE() << set << ": no InputError";
+    } catch (const costa::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(set.substr(0, set.find('='))), std::string::npos) << e.what();
+    }
+  }
+}
