@@ -220,6 +220,7 @@ void buildThoraxSegment(BodyAssembly& a, const std::string& segment) {
   if (o.organ_wall_fit) oo.wall = &th;
   oo.heart_wall_layers = o.organ_heart_wall_layers;
   oo.heart_blood = o.organ_heart_blood;
+  oo.lung_mesh = o.organ_lung_mesh;
   const OrgansMesh organs = buildOrgans(a.mesh(), anatomy, oo);
   for (const auto& [name, index] : organs.part) a.adoptPart(index, name, segment, carrier);
   for (const auto& t : organs.spine_ties) a.tie(t.name, vertebraLinkName(t.vertebra), t.nodes);
@@ -236,10 +237,17 @@ void buildThoraxSegment(BodyAssembly& a, const std::string& segment) {
     spec.master_part = g.master_part >= 0 ? g.master_part : organs.part.at(g.master);
     a.tiedContact(spec);
   }
+  if (o.organ_contact_face_gauss_order < 0 || o.organ_contact_face_gauss_order > 4)
+    throw InputError("organ_contact_face_gauss_order " + std::to_string(o.organ_contact_face_gauss_order) +
+                     ": expected 0 (node-to-segment) or 1..4 (n x n Gauss points per organ face)");
   for (const auto& c : organs.contacts) {
     if (!o.organ_contact) continue;  // see BodyOptions::organ_contact
     couplings::SurfaceContactSpec spec;
     spec.name = c.name;
+    if (o.organ_contact_face_gauss_order > 0) {  // BodyOptions::organ_contact_face_gauss_order
+      spec.slave_points = couplings::SlavePoints::kFaceGauss;
+      spec.face_gauss_order = o.organ_contact_face_gauss_order;
+    }
     spec.slave_part = c.organ_part;
     spec.master_part = c.other_part >= 0 ? c.other_part : th.part("thoracic_wall");
     a.surfaceContact(spec);

@@ -243,6 +243,9 @@ fe::Mesh meshOnCoordinates(const fe::Mesh& mesh, const std::vector<double>& X,
       }
     }
   }
+  // Closed-volume fluids (models/organs heart_blood = "fluid_cavity"): the same node indices;
+  // V0 and the lumped fluid mass ρ V0 are recomputed on the new coordinates by addFluidCavity.
+  for (const auto& c : mesh.fluidCavities) b.addFluidCavity(c, c.density_kg_m3);
   return b.build();
 }
 

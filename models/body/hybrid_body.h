@@ -124,6 +124,15 @@ struct BodyOptions {
   /// The heart's blood (models/organs OrganOptions::heart_blood): "solid" (heart_blood hexes,
   /// the default) or "fluid_cavity" (a closed-volume fluid on the myocardium's inner surface).
   std::string organ_heart_blood = "solid";
+  /// The lungs' mesh (models/organs OrganOptions::lung_mesh): "cgrid" (the default) or
+  /// "smooth" (2 cells across at coarse, tips limited in z: aspect ≤ 8 in the wall).
+  std::string organ_lung_mesh = "cgrid";
+  /// Slave points of the organ contacts (couplings SurfaceContactSpec::slave_points): 0 = the
+  /// organ's nodes (node-to-segment, the default); n = 1..4: the n×n Gauss points of the organ's
+  /// boundary faces (SlavePoints::kFaceGauss, face_gauss_order n), so a coarse organ face
+  /// pressed by the wall spreads its load over its 4 nodes instead of 1–3 nodes taking it all
+  /// (models/organs/README.md, "Impacts with the organ contacts"). InputError outside 0..4.
+  int organ_contact_face_gauss_order = 0;
   /// Builders replacing the default one of a segment (tests; alternative meshes).
   std::map<std::string, SegmentBuilder> builders;
 };

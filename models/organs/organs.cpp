@@ -714,6 +714,10 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
   if (o.heart_blood != "solid" && o.heart_blood != "fluid_cavity")
     throw InputError("organs: heart_blood '" + o.heart_blood + "': expected solid or fluid_cavity");
   const bool fluid_heart = o.heart_blood == "fluid_cavity";
+  if (o.lung_mesh != "cgrid" && o.lung_mesh != "smooth")
+    throw InputError("organs: lung_mesh '" + o.lung_mesh + "': expected cgrid or smooth");
+  const bool smooth_lung = o.lung_mesh == "smooth";
+  if (smooth_lung) res.lung_nu = o.resolution == "coarse" ? 2 : 3;
   const double gap = thesis ? o.thesis_gap_m : o.filled_gap_m;
 
   OrgansMesh out;
@@ -1232,6 +1236,15 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
               cav.faces.insert(cav.faces.end(), n.begin(), n.end());
             }
       if (!(cav.volume_m3 > 0)) throw InputError("organs: the heart's fluid cavity has no positive volume");
+      // The solver's closed-volume fluid (deformable/elements/fluid_cavity.h): p = K ln(V0/V),
+      // f = −p ∂V/∂x; ρ V0 lumped onto the face nodes by area share in Mesh::mass; its energy
+      // credited to the heart part.
+      fe::FluidCavity fc;
+      fc.name = cav.name;
+      fc.faces = cav.faces;
+      fc.bulkModulus_Pa = cav.bulk_modulus_Pa;
+      fc.part = p_heart;
+      cav.cavity = em.b.addFluidCavity(fc, cav.density_kg_m3);
       out.fluid_cavities.push_back(std::move(cav));
     }
     // Heart nodes: outer surface and the inferior ones (for the diaphragm ligaments).
@@ -1376,7 +1389,9 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
     std::vector<int> medial_nodes, hilum;
     const double z_hilum = spine.centre[5].z();  // T6 [MD: the hila at T5–T7]
     // One level k at height z: false when the section has no room (emit = false: only the check).
-    auto level = [&](int k, double z, bool emit) -> bool {
+    // tips: in/out [x_lo, x_hi] of the section's ends (smooth_lung: measured first, limited in
+    // z, then imposed as a sub-interval when emitting).
+    auto level = [&](int k, double z, bool emit, double* tips = nullptr) -> bool {
       const CavityLevel l = env.at(z);
       // The lung's lateral surface: the envelope ellipse offset inward by the gap along its
       // normal, o(θ) = (x_c + a cos θ, b sin θ) − g n̂(θ), n̂ ∝ (cos θ / a, sin θ / b) (a smooth
@@ -1451,7 +1466,7 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
         const double f = std::clamp(t - i, 0.0, 1.0);
         return (1 - f) * ys[i] + f * ys[i + 1];
       };
-      if (!emit) return true;
+      if (!emit && !tips) return true;
       // Ends of the section: where the lung's width wall − y_m falls to kLungTip (the crescent's
       // tips, the costomediastinal and paravertebral recesses, are cut off there: a cell in a tip
       // that runs out to zero width has a corner angle near 0 — scaled Jacobian ≈ 0.03 in the
@@ -1463,8 +1478,18 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
         }
         return 0.5 * (xa + xb);
       };
-      const double x_lo = best_lo > 0 ? root(xs[best_lo - 1], xs[best_lo]) : xs[0];
-      const double x_hi = best_hi < nxs - 1 ? root(xs[best_hi], xs[best_hi + 1]) : xs[nxs - 1];
+      double x_lo = best_lo > 0 ? root(xs[best_lo - 1], xs[best_lo]) : xs[0];
+      double x_hi = best_hi < nxs - 1 ? root(xs[best_hi], xs[best_hi + 1]) : xs[nxs - 1];
+      if (tips && !emit) {
+        tips[0] = x_lo;
+        tips[1] = x_hi;
+        return true;
+      }
+      if (tips) {  // a sub-interval of the feasible run stays feasible (width > kLungTip)
+        x_lo = std::max(x_lo, tips[0]);
+        x_hi = std::min(x_hi, tips[1]);
+        if (!(x_hi > x_lo + 1e-3)) throw InputError("organs: " + name + " section collapsed by the tip limit");
+      }
       // medial curve by arc length
       const int nm = 200;
       std::vector<Eigen::Vector2d> mc(nm + 1);
@@ -1521,9 +1546,44 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
     if (z_lung_top < z_lung_bot + 2 * res.lung_h_m)
       throw InputError("organs: no room for the " + name + " above z = " + std::to_string(z_lung_bot) + " m");
     nz = std::max(2, static_cast<int>(std::lround((z_lung_top - z_lung_bot) / res.lung_h_m)));
-    out.geometry_m[name + "_top_z"] = z_lung_top;
-    g.assign((nu + 1) * (nv + 1) * (nz + 1), -1);
-    for (int k = 0; k <= nz; ++k) level(k, z_lung_bot + (z_lung_top - z_lung_bot) * k / nz, true);
+    if (!smooth_lung) {
+      out.geometry_m[name + "_top_z"] = z_lung_top;
+      g.assign((nu + 1) * (nv + 1) * (nz + 1), -1);
+      for (int k = 0; k <= nz; ++k) level(k, z_lung_bot + (z_lung_top - z_lung_bot) * k / nz, true);
+    } else {
+      // Tips limited in z (OrganOptions::lung_mesh = "smooth"): x_lo'(z_k) = max over k' of
+      // x_lo(z_k') − s |z_k − z_k'|, x_hi'(z_k) = min of x_hi(z_k') + s |z_k − z_k'|, s = 1 (a 45°
+      // cone, as the medial dilation): a tip moves at most s·Δz between levels, so the cells'
+      // vertical edges stay ≤ √(1 + s²)·Δz. Only shrinks a section (the cut tips are void).
+      // The top level's section must be long enough for nv cells along it: its x span at
+      // least nv × 5 mm (a numerical choice: with ≈ 35 mm vertical edges the aspect stays
+      // ≤ 8); else the top drops in 5 mm steps (the cage's narrow inlet leaves a short stub).
+      constexpr double kTipSlope = 1.0, kMinAlongCell = 0.005;
+      std::vector<std::array<double, 2>> tip, lim;
+      std::vector<double> zk;
+      for (;;) {
+        nz = std::max(2, static_cast<int>(std::lround((z_lung_top - z_lung_bot) / res.lung_h_m)));
+        tip.assign(nz + 1, {0, 0});
+        lim.assign(nz + 1, {0, 0});
+        zk.assign(nz + 1, 0);
+        for (int k = 0; k <= nz; ++k) {
+          zk[k] = z_lung_bot + (z_lung_top - z_lung_bot) * k / nz;
+          level(k, zk[k], false, tip[k].data());
+        }
+        for (int k = 0; k <= nz; ++k) {
+          lim[k] = tip[k];
+          for (int q = 0; q <= nz; ++q) {
+            lim[k][0] = std::max(lim[k][0], tip[q][0] - kTipSlope * std::fabs(zk[k] - zk[q]));
+            lim[k][1] = std::min(lim[k][1], tip[q][1] + kTipSlope * std::fabs(zk[k] - zk[q]));
+          }
+        }
+        if (lim[nz][1] - lim[nz][0] >= nv * kMinAlongCell || z_lung_top - 0.005 < z_lung_bot + 2 * res.lung_h_m) break;
+        z_lung_top -= 0.005;
+      }
+      out.geometry_m[name + "_top_z"] = z_lung_top;
+      g.assign((nu + 1) * (nv + 1) * (nz + 1), -1);
+      for (int k = 0; k <= nz; ++k) level(k, zk[k], true, lim[k].data());
+    }
     addGridHexes(em, g, nu, nv, nz, [&](int, int, int) { return part; }, {{part, {name, cards.rho_lung}}});
     out.node_sets[name + "_medial"] = medial_nodes;
     out.node_sets[name + "_hilum"] = hilum;

@@ -103,6 +103,12 @@ struct OrganOptions {
   /// (no blood elements: a closed-volume fluid, deformable/ FluidCavity, uniform pressure
   /// p(V) on the myocardium's inner surface; its mass ρ_blood V0 lumped onto that surface).
   std::string heart_blood = "solid";
+  /// The lungs' mesh: "cgrid" (the default: the C-grid of Resolution::lung_nu × lung_nv cells
+  /// per level, tips cut where a section is narrower than 15 mm) or "smooth" (fewer, thicker
+  /// cells across — 2 coarse / 3 standard — and the section's tips limited to move at most
+  /// 1 mm in x per mm in z between levels, so no cell is sheared by a tip that jumps; the
+  /// lung loses the tip volume that would move faster). InputError for other values.
+  std::string lung_mesh = "cgrid";
 };
 
 /// Nodes to tie to a spine body (a vertebra of Anatomy::vertebra_names).

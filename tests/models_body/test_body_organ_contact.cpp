@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -30,12 +31,14 @@ struct QuietResult {
 /// The deformable thorax with its organs fitted in the wall (organ_wall_fit) and their contacts
 /// on, falling freely under gravity for `end_s`. Prints each organ contact interface at the end
 /// (and every step with COSTA_TEST_VERBOSE).
-QuietResult quietOrganContactRun(const std::string& cavity, double end_s) {
+QuietResult quietOrganContactRun(const std::string& cavity, double end_s,
+                                 const std::function<void(BodyOptions&)>& tweak = {}) {
   BodyOptions o;
   o.deformable = {"thorax"};
   o.cavity = cavity;
   o.organ_wall_fit = true;
   o.organ_contact = true;
+  if (tweak) tweak(o);
   auto body = makeBodySimulation(buildHybridBody(o, body_test::tempDir("organ_contact")));
   auto& sim = body->sim();
   const bool verbose = std::getenv("COSTA_TEST_VERBOSE") != nullptr;
@@ -112,6 +115,47 @@ TEST(HybridBodyOrganContact, QuietGravityRun2msThesisCavity) {
   EXPECT_GE(r.t, 0.002);
   EXPECT_LT(r.worst, 0.05);
   EXPECT_LT(std::abs(r.energy_error), 0.02);
+}
+
+// The organ options of the impact study (models/organs/README.md, "Impacts with the organ
+// contacts"): 3 myocardium layers, the heart's blood as a fluid cavity (no heart_blood hexes),
+// the smooth lung mesh and segment-based (2×2 Gauss point) organ contacts — the same 2 ms quiet
+// run and limits. Also: the body's mass is unchanged by the fluid cavity (ρ V0 lumped on the
+// myocardium's inner nodes instead of blood hexes), both cavities.
+TEST(HybridBodyOrganContact, QuietGravityRun2msImpactStudyOptions) {
+  for (const std::string cavity : {"thesis", "filled"}) {
+    const QuietResult r = quietOrganContactRun(cavity, 0.002, [](BodyOptions& o) {
+      o.organ_heart_wall_layers = 3;
+      o.organ_heart_blood = "fluid_cavity";
+      o.organ_lung_mesh = "smooth";
+      o.organ_contact_face_gauss_order = 2;
+    });
+    EXPECT_TRUE(r.finite) << cavity;
+    EXPECT_TRUE(r.stopped.empty()) << cavity << ": " << r.stopped;
+    EXPECT_GE(r.t, 0.002) << cavity;
+    EXPECT_LT(r.worst, 0.05) << cavity;
+    EXPECT_LT(std::abs(r.energy_error), 0.02) << cavity;
+  }
+}
+
+TEST(HybridBodyOrganContact, FluidCavityKeepsTheBodyMass) {
+  for (const std::string cavity : {"thesis", "filled"}) {
+    BodyOptions o;
+    o.deformable = {"thorax"};
+    o.cavity = cavity;
+    o.organ_wall_fit = true;
+    o.organ_heart_wall_layers = 3;
+    const HybridBody solid = buildHybridBody(o, body_test::tempDir("cavity_mass_solid"));
+    o.organ_heart_blood = "fluid_cavity";
+    const HybridBody fluid = buildHybridBody(o, body_test::tempDir("cavity_mass_fluid"));
+    ASSERT_EQ(fluid.mesh.fluidCavities.size(), 1u) << cavity;
+    EXPECT_EQ(solid.mesh.fluidCavities.size(), 0u) << cavity;
+    EXPECT_NEAR(fluid.total_mass_kg, solid.total_mass_kg, 1e-9 * solid.total_mass_kg) << cavity;
+    EXPECT_NEAR(fluid.mesh.totalMass(), solid.mesh.totalMass(), 1e-6 * solid.mesh.totalMass()) << cavity;
+    o.organ_contact_face_gauss_order = 5;
+    o.organ_contact = true;
+    EXPECT_THROW(buildHybridBody(o, body_test::tempDir("cavity_mass_bad")), InputError);
+  }
 }
 
 // STRETCH (not in CI; run with --gtest_also_run_disabled_tests, ~2 min wall per cavity on the

@@ -25,7 +25,8 @@ struct Built {
   OrgansMesh organs;
 };
 
-Built build(const std::string& cavity, int layers, const std::string& blood, bool wall) {
+Built build(const std::string& cavity, int layers, const std::string& blood, bool wall,
+            const std::string& lung_mesh = "cgrid") {
   fe::MeshBuilder b;
   const Anatomy an = male50Anatomy();
   ThoraxMesh th;
@@ -34,6 +35,7 @@ Built build(const std::string& cavity, int layers, const std::string& blood, boo
   oo.resolution = "coarse";
   oo.heart_wall_layers = layers;
   oo.heart_blood = blood;
+  oo.lung_mesh = lung_mesh;
   if (wall) {
     ThoraxOptions to;
     to.resolution = "coarse";
@@ -92,7 +94,33 @@ TEST(OrgansHeartLayers, BadValuesAreInputErrors) {
   EXPECT_THROW(build("thesis", 9, "solid", false), InputError);
   EXPECT_THROW(build("thesis", -1, "solid", false), InputError);
   EXPECT_THROW(build("thesis", 3, "liquid", false), InputError);
+  EXPECT_THROW(build("thesis", 0, "solid", false, "ogrid"), InputError);
 }
+
+// OrganOptions::lung_mesh = "smooth" in the coarse wall: 2 cells across, every lung cell within
+// aspect 8 and scaled Jacobian > 0.2 (the C-grid default: aspect up to 21 thesis / 64 filled,
+// measured the same way). The lung masses are printed beside the default's (the tip limit and
+// the lowered stub top cost volume; POOR in the thesis layout, models/organs/README.md).
+TEST(OrgansLungSmooth, ThickerCellsWithinAspectEightInTheWall) {
+  for (const char* cav : {"thesis", "filled"}) {
+    const Built def = build(cav, 0, "solid", true, "cgrid");
+    const Built sm = build(cav, 0, "solid", true, "smooth");
+    const auto qd = qualityOf(def), qs = qualityOf(sm);
+    for (const char* lung : {"left_lung", "right_lung"}) {
+      const int ne = elementsOf(sm.mesh, sm.organs.part.at(lung));
+      EXPECT_EQ(ne % (2 * 8), 0) << lung;  // 2 across × 8 along per layer
+      std::printf("[lung mesh %s %s] cgrid: %d cells, min SJ %.3f, aspect %.1f, %.3f kg; smooth: %d cells, "
+                  "min SJ %.3f, aspect %.1f, %.3f kg, top z %.3f m (cgrid %.3f m)\n",
+                  cav, lung, elementsOf(def.mesh, def.organs.part.at(lung)), qd.at(lung).min_scaled_jacobian,
+                  qd.at(lung).max_aspect_ratio, def.organs.part_mass_kg.at(lung), ne, qs.at(lung).min_scaled_jacobian,
+                  qs.at(lung).max_aspect_ratio, sm.organs.part_mass_kg.at(lung),
+                  sm.organs.geometry_m.at(std::string(lung) + "_top_z"), def.organs.geometry_m.at(std::string(lung) + "_top_z"));
+      EXPECT_LE(qs.at(lung).max_aspect_ratio, 8.0) << cav << " " << lung;
+      EXPECT_GT(qs.at(lung).min_scaled_jacobian, 0.2) << cav << " " << lung;
+    }
+  }
+}
+
 
 TEST(OrgansHeartFluidCavity, ClosedOutwardSurfaceEnclosingTheSolidCoresVolume) {
   for (const char* cav : {"thesis", "filled"})
@@ -133,6 +161,12 @@ TEST(OrgansHeartFluidCavity, ClosedOutwardSurfaceEnclosingTheSolidCoresVolume) {
       EXPECT_NEAR(fluid.organs.organ_mass.at("heart").model_kg, solid.organs.organ_mass.at("heart").model_kg, 1e-12);
       std::printf("[heart fluid cavity %s %s] V0 %.1f mL, blood %.4f kg, %zu faces\n", cav, wall ? "wall" : "landmarks",
                   1e6 * c.volume_m3, fluid.organs.organ_mass.at("heart_blood").model_kg, c.faces.size() / 4);
+      // the solver's cavity: the same V0, and the lumped mesh mass keeps the blood (ρ V0)
+      ASSERT_EQ(fluid.mesh.fluidCavities.size(), 1u);
+      EXPECT_NEAR(fluid.mesh.fluidCavities[0].refVolume_m3, c.volume_m3, 1e-12 * c.volume_m3);
+      EXPECT_EQ(fluid.mesh.fluidCavities[0].part, fluid.organs.part.at("heart"));
+      EXPECT_NEAR(fluid.mesh.totalMass(), solid.mesh.totalMass(), 1e-9 * solid.mesh.totalMass());
+      EXPECT_EQ(solid.mesh.fluidCavities.size(), 0u);
       const auto q = qualityOf(fluid);
       EXPECT_GT(q.at("heart").min_scaled_jacobian, 0.3);
     }
