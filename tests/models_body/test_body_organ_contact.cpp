@@ -122,8 +122,11 @@ TEST(HybridBodyOrganContact, QuietGravityRun2msThesisCavity) {
 // the smooth lung mesh and segment-based (2×2 Gauss point) organ contacts — the same 2 ms quiet
 // run and limits. Also: the body's mass is unchanged by the fluid cavity (ρ V0 lumped on the
 // myocardium's inner nodes instead of blood hexes), both cavities.
-TEST(HybridBodyOrganContact, QuietGravityRun2msImpactStudyOptions) {
-  for (const std::string cavity : {"thesis", "filled"}) {
+// Measured (coarse, loaded 2-core machine): thesis 2022 steps, max |v − g t| 6.3e-6 m/s, energy
+// error 3e-9; filled 1514 steps, 8.6e-6 m/s, 2e-9; 123 s for both, so CI runs the filled cavity
+// only and the pair is the `long` test below.
+static void impactStudyOptionsQuietRun(const std::string& cavity) {
+  {
     const QuietResult r = quietOrganContactRun(cavity, 0.002, [](BodyOptions& o) {
       o.organ_heart_wall_layers = 3;
       o.organ_heart_blood = "fluid_cavity";
@@ -136,6 +139,12 @@ TEST(HybridBodyOrganContact, QuietGravityRun2msImpactStudyOptions) {
     EXPECT_LT(r.worst, 0.05) << cavity;
     EXPECT_LT(std::abs(r.energy_error), 0.02) << cavity;
   }
+}
+
+TEST(HybridBodyOrganContact, QuietGravityRun2msImpactStudyOptionsFilled) { impactStudyOptionsQuietRun("filled"); }
+
+TEST(HybridBodyOrganContactLong, QuietGravityRun2msImpactStudyOptionsBothCavities) {
+  for (const std::string cavity : {"thesis", "filled"}) impactStudyOptionsQuietRun(cavity);
 }
 
 TEST(HybridBodyOrganContact, FluidCavityKeepsTheBodyMass) {

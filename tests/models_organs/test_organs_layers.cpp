@@ -85,8 +85,7 @@ TEST(OrgansHeartLayers, ThreeMyocardiumLayersWellShapedAndCalibrated) {
                 q.at("heart").min_scaled_jacobian, q.at("heart").max_aspect_ratio);
     EXPECT_GT(q.at("heart").min_scaled_jacobian, 0.5);
     EXPECT_LT(q.at("heart").max_aspect_ratio, 8.0);
-    // thinner wall cells: the 3-layer heart's worst aspect is no better than ... (measured, not
-    // tuned: one layer 7.7 in the wall; three layers must stay below the 8 limit, above)
+    // measured: one layer 0.597 / aspect 7.68, three layers 0.597 / 3.94 (landmarks and wall)
   }
 }
 
