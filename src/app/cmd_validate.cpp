@@ -18,7 +18,9 @@
 // the set-ups/conditions/walls named (NAME, or NAME@SPEED for one speed of it). Hybrid runs go
 // through cases/studies/case_runner as the rigid ones, with its `deformable` parameter (and
 // `end_time_s`, the sled's `resolution`, the --set items a case takes as its parameters); a run
-// whose case rejects them ("bad input") is the "not run on the hybrid body" row.
+// whose case rejects them ("bad input") is the "not run on the hybrid body" row. A pendulum
+// set-up may add segments to --deformable (cases::validationDeformable: viano-pelvis runs its
+// struck-side thigh deformable with the pelvis); the table's head names them.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -56,6 +58,7 @@ struct ValidationRun {
   studies::RunRequest request;
   studies::RunRecord record;
   bool not_runnable = false;  ///< the case cannot run the --deformable segments (its row says why)
+  std::set<std::string> added_deformable;  ///< segments this run adds to --deformable (the set-up's rule)
 };
 
 struct Row {
@@ -109,6 +112,20 @@ std::string forceText(const Json& s) {
 double deflectionOf(const Json& s) {
   const double band = peakOf(s, "chest_deflection");
   return std::isfinite(band) ? band : peakOf(s, "deflection");
+}
+
+// The primary chest band's struck surface on the impact axis past the spine reference's level
+// (cases/harness/sensors.h "struck_surface_past_reference_time_s": compression > 1, the wall
+// collapsed in front of the spine): " (past the spine reference from T ms)", else "".
+std::string bandPastReference(const Json& s) {
+  if (!s.is_object() || !s.contains("chest_band_primary") || !s.contains("chest_bands")) return "";
+  const std::string band = s["chest_band_primary"].is_string() ? s["chest_band_primary"].get<std::string>() : "";
+  if (!s["chest_bands"].contains(band)) return "";
+  const Json& b = s["chest_bands"][band];
+  if (!b.contains("struck_surface_past_reference_time_s") || !b["struck_surface_past_reference_time_s"].is_number())
+    return "";
+  return " (struck surface past the spine reference from " +
+         fmt(1000.0 * b["struck_surface_past_reference_time_s"].get<double>(), 1) + " ms)";
 }
 
 // Rib fractures listed beside a run: the thesis_results rows whose response names them.
@@ -182,7 +199,7 @@ std::vector<Row> rowsOf(const ValidationRun& run) {
                    (traces ? " (PMHS traces)" : domain == "force_time" || ref.rfind("viano", 0) == 0 ? " (Viano corridor)"
                                                                                                    : " (Lobdell corridor)");
       r.value = forceText(s);
-      if (domain != "force_time") r.value += ", " + fmt(1000.0 * deflectionOf(s), 0) + " mm";
+      if (domain != "force_time") r.value += ", " + fmt(1000.0 * deflectionOf(s), 0) + " mm" + bandPastReference(s);
       r.rating = j.contains("thesis_rating") ? phaseGrades(j["thesis_rating"]["phases"]) : j.value("note", std::string("–"));
       r.iso = j.contains("iso18571") && j["iso18571"].contains("R") ? fmt(j["iso18571"]["R"].get<double>(), 2) : "–";
       rows.push_back(r);
@@ -205,7 +222,7 @@ std::vector<Row> rowsOf(const ValidationRun& run) {
     }
   } else if (run.family == "pendulum") {
     r.response = "peak impact force, deflection";
-    r.value = forceText(s) + ", " + fmt(1000.0 * deflectionOf(s), 0) + " mm";
+    r.value = forceText(s) + ", " + fmt(1000.0 * deflectionOf(s), 0) + " mm" + bandPastReference(s);
   } else {
     r.response = "peak force m·a, deflection";
     r.value = fmt(peakOf(s, "projectile_force_ma") / 1000.0, 2) + " kN, " + fmt(1000.0 * peakOf(s, "deflection"), 1) + " mm";
@@ -346,8 +363,10 @@ int runValidateCommand(int argc, char** argv) {
       if (!taken) throw InputError("--set " + kv + ": no selected case takes this key");
     }
     std::vector<ValidationRun> runs;
+    // `run_deformable`: the run's deformable segments (the set-up's rule on --deformable,
+    // cases::validationDeformable for a pendulum set-up; the --deformable set otherwise).
     auto add = [&](const std::string& family, const std::string& variant, double speed,
-                   std::vector<studies::Parameter> params) {
+                   std::vector<studies::Parameter> params, const std::set<std::string>& run_deformable) {
       const std::string one_speed = variant + "@" + speedText(speed);
       if (!only_list.empty() && std::find(only_list.begin(), only_list.end(), variant) == only_list.end() &&
           std::find(only_list.begin(), only_list.end(), one_speed) == only_list.end())
@@ -361,7 +380,12 @@ int runValidateCommand(int argc, char** argv) {
       // The hybrid body, the end time and the --set items this case takes: case_runner parameters
       // (a --set item is a case setting there, read by the case's own reader).
       if (hybrid) {
-        params.push_back({"deformable", deformable, "--deformable", 0});
+        std::string list;
+        for (const auto& sg : run_deformable) {
+          list += (list.empty() ? "" : ",") + sg;
+          if (!deformable_segments.count(sg)) r.added_deformable.insert(sg);
+        }
+        params.push_back({"deformable", list, "--deformable", 0});
         if (family == "sled") params.push_back({"resolution", resolution, "--resolution", 0});
       }
       if (end_time_s > 0) params.push_back({"end_time_s", exactNumber(end_time_s), "--end-time", 0});
@@ -375,13 +399,16 @@ int runValidateCommand(int argc, char** argv) {
     };
     if (wanted("pendulum"))
       for (const auto& s : cases::readPendulumSetups(cases::pendulumDataDir() + "/setups.csv"))
-        for (double v : s.speeds_m_per_s) add("pendulum", s.name, v, {{"setup", s.name, "", 0}, {"resolution", resolution, "", 0}});
+        for (double v : s.speeds_m_per_s)
+          add("pendulum", s.name, v, {{"setup", s.name, "", 0}, {"resolution", resolution, "", 0}},
+              cases::validationDeformable(s, deformable_segments));
     if (wanted("sled"))  // the sled has one step size (README "Sled case"): both resolutions run it as is
       for (const char* wall : {"nhtsa", "wsu"})
-        for (double v : {6.67, 8.89}) add("sled", wall, v, {{"wall", wall, "", 0}});
+        for (double v : {6.67, 8.89}) add("sled", wall, v, {{"wall", wall, "", 0}}, deformable_segments);
     if (wanted("ballistic"))
       for (const auto& c : cases::readBallisticConditions(cases::ballisticDataDir() + "/conditions.csv"))
-        add("ballistic", c.name, c.speed_m_per_s, {{"condition", c.name, "", 0}, {"resolution", resolution, "", 0}});
+        add("ballistic", c.name, c.speed_m_per_s, {{"condition", c.name, "", 0}, {"resolution", resolution, "", 0}},
+            deformable_segments);
     if (runs.empty())
       throw InputError("--only " + only + ": no set-up, wall or condition (NAME or NAME@SPEED) of the selected cases");
     for (const auto& r : runs) studies::validateRequest(r.request);  // bad input before any run
@@ -457,6 +484,12 @@ int runValidateCommand(int argc, char** argv) {
       md << "Every run ends at " << fmt(1000.0 * end_time_s, 1) << " ms (`--end-time`), before the cases' own end times: "
          << "peaks after it are missing and ratings cover only that window.\n\n";
     for (const auto& n : set_notes) md << "Note: " << n << ".\n\n";
+    for (const auto& r : runs)
+      if (!r.added_deformable.empty()) {
+        md << "Deformable also: " << r.family << " " << r.variant << " " << speedText(r.speed_m_per_s) << " m/s:";
+        for (const auto& sg : r.added_deformable) md << " " << sg;
+        md << " (the set-up's rule, cases/pendulum validationDeformable: the struck-side thigh with the pelvis).\n\n";
+      }
     for (const auto& r : runs)
       if (r.not_runnable)
         md << "Not run on the hybrid body: " << r.family << " " << r.variant << " " << speedText(r.speed_m_per_s) << " m/s: " << r.record.reason << "\n\n";

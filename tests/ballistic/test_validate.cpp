@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "src/core/json_file.h"
+
 namespace {
 
 std::vector<std::string> parseCsvLine(const std::string& line) {
@@ -116,6 +118,8 @@ std::vector<std::vector<std::string>> readRows(const std::string& path, std::vec
 // the pelvis deformable, 2 ms each, and the ballistic 140 g / 20 m/s condition, which either runs
 // the hybrid body or says in its row that it cannot. The table keeps its columns; the runs are
 // on the hybrid body (their summary says so), the table's head names the body and the end time.
+// The pelvis set-up runs its struck-side thigh deformable too (cases::validationDeformable), and
+// the table's head says so; the ballistic run keeps --deformable as given.
 TEST(Validate, HybridBodyOnOneShortCase) {
   const std::string out = std::string(COSTA_BINARY_DIR) + "/tests_validate/hybrid";
   std::filesystem::remove_all(out);
@@ -149,10 +153,24 @@ TEST(Validate, HybridBodyOnOneShortCase) {
   const std::string summary((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
   EXPECT_NE(summary.find("hybrid body (models/body)"), std::string::npos);
   EXPECT_NE(summary.find("\"simulated_time_s\": 0.002"), std::string::npos);
+  for (const char* speed : {"5.2", "9.8"}) {
+    const costa::Json s = costa::readJsonFile(out + "/runs/pendulum-viano-pelvis-" + speed + "/summary.json");
+    std::set<std::string> body_deformable;
+    for (const auto& sg : s.at("body_report").at("deformable")) body_deformable.insert(sg.get<std::string>());
+    EXPECT_EQ(body_deformable, (std::set<std::string>{"left_upper_leg", "pelvis"})) << speed;
+  }
+  if (std::filesystem::exists(out + "/runs/ballistic-bir140-20-20/summary.json")) {
+    const costa::Json s = costa::readJsonFile(out + "/runs/ballistic-bir140-20-20/summary.json");
+    if (s.contains("body") && s.at("body").contains("deformable")) {
+      EXPECT_EQ(s.at("body").at("deformable").size(), 1u);  // pelvis only: no thigh rule for the ballistic case
+    }
+  }
   std::ifstream md(out + "/validation.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("hybrid body, deformable: pelvis"), std::string::npos);
   EXPECT_NE(text.find("Every run ends at 2.0 ms"), std::string::npos);
+  EXPECT_NE(text.find("Deformable also: pendulum viano-pelvis 5.2 m/s: left_upper_leg"), std::string::npos);
+  EXPECT_NE(text.find("Deformable also: pendulum viano-pelvis 9.8 m/s: left_upper_leg"), std::string::npos);
   EXPECT_NE(text.find("| case | response | value | rating | ISO R |"), std::string::npos);
 }
 
