@@ -14,6 +14,8 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.organ_heart_wall_layers = s.integer("organ_heart_wall_layers", k.organ_heart_wall_layers);
   k.organ_heart_blood = s.text("organ_heart_blood", k.organ_heart_blood);
   k.organ_glue_max_gap_m = s.number("organ_glue_max_gap_m", k.organ_glue_max_gap_m);
+  k.organ_lung_mesh = s.text("organ_lung_mesh", k.organ_lung_mesh);
+  k.organ_contact_face_gauss_order = s.integer("organ_contact_face_gauss_order", k.organ_contact_face_gauss_order);
   if (k.cavity != "thesis" && k.cavity != "filled")
     throw InputError("--set cavity: expected thesis or filled, got `" + k.cavity + "`");
   if (k.organ_heart_wall_layers < 0 || k.organ_heart_wall_layers > 8)
@@ -23,6 +25,11 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
     throw InputError("--set organ_heart_blood: expected solid or fluid_cavity, got `" + k.organ_heart_blood + "`");
   if (!(k.organ_glue_max_gap_m >= 0))
     throw InputError("--set organ_glue_max_gap_m: expected >= 0 m (0: the couplings default)");
+  if (k.organ_lung_mesh != "cgrid" && k.organ_lung_mesh != "smooth")
+    throw InputError("--set organ_lung_mesh: expected cgrid or smooth, got `" + k.organ_lung_mesh + "`");
+  if (k.organ_contact_face_gauss_order < 0 || k.organ_contact_face_gauss_order > 4)
+    throw InputError("--set organ_contact_face_gauss_order: expected 0 (node-to-segment) to 4, got " +
+                     std::to_string(k.organ_contact_face_gauss_order));
 }
 
 void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
@@ -37,6 +44,8 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["organ_heart_wall_layers"] = k.organ_heart_wall_layers;
   into["organ_heart_blood"] = k.organ_heart_blood;
   into["organ_glue_max_gap_m"] = k.organ_glue_max_gap_m;
+  into["organ_lung_mesh"] = k.organ_lung_mesh;
+  into["organ_contact_face_gauss_order"] = k.organ_contact_face_gauss_order;
 }
 
 Json hybridBodyKeysJson(const HybridBodyKeys& k) {
@@ -54,6 +63,8 @@ void applyHybridBodyKeys(const HybridBodyKeys& k, models::BodyOptions& bo) {
   bo.organ_heart_wall_layers = k.organ_heart_wall_layers;
   bo.organ_heart_blood = k.organ_heart_blood;
   bo.organ_glue_max_gap_m = k.organ_glue_max_gap_m;
+  bo.organ_lung_mesh = k.organ_lung_mesh;
+  bo.organ_contact_face_gauss_order = k.organ_contact_face_gauss_order;
 }
 
 }  // namespace costa::cases

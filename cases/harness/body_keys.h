@@ -26,13 +26,16 @@ struct HybridBodyKeys {
   int organ_heart_wall_layers = models::BodyOptions{}.organ_heart_wall_layers;  ///< 0: the resolution's default; 1..8
   std::string organ_heart_blood = models::BodyOptions{}.organ_heart_blood;      ///< solid | fluid_cavity
   double organ_glue_max_gap_m = models::BodyOptions{}.organ_glue_max_gap_m;     ///< 0: the couplings default [m]
+  std::string organ_lung_mesh = models::BodyOptions{}.organ_lung_mesh;          ///< cgrid | smooth
+  int organ_contact_face_gauss_order = models::BodyOptions{}.organ_contact_face_gauss_order;  ///< 0: nodes; 1..4
 };
 
 /// Reads the keys from `s` into `keys` (absent: the value already there). `shoulder_fe_bones`
 /// (true/false) is optional: unset leaves BodyOptions::shoulder_fe_bones unset (models/shoulder
 /// ShoulderOptions::fe_bones's default decides). InputError naming the key for a cavity other
 /// than thesis | filled, organ_heart_wall_layers outside 0..8, organ_heart_blood other than
-/// solid | fluid_cavity, organ_glue_max_gap_m < 0, or (Settings) a value of the wrong type.
+/// solid | fluid_cavity, organ_glue_max_gap_m < 0, organ_lung_mesh other than cgrid | smooth,
+/// organ_contact_face_gauss_order outside 0..4, or (Settings) a value of the wrong type.
 void readHybridBodyKeys(Settings& s, HybridBodyKeys& keys);
 
 /// Adds the keys to the JSON object `into` (summary.json and its "settings"); shoulder_fe_bones
