@@ -107,7 +107,9 @@ struct BodyOptions {
   /// 4.4 m/s coarse: heart_blood inverts at 36.9 ms (thesis) / 33.8 ms (filled); the lungs are
   /// crushed from 10–14 ms, the wall drives the heart at 1–3 nodes at a time; a sliding heart on
   /// the diaphragm, erosion of inverted elements and a muscle-card myocardium each stop earlier
-  /// (models/organs/README.md, "Impacts with the organ contacts").
+  /// (models/organs/README.md, "Impacts with the organ contacts"). Session 5: with
+  /// organ_heart_wall_layers = 3, organ_lung_mesh = "smooth" and organ_contact_face_gauss_order
+  /// = 2 viano-thorax 4.4 runs to 60.8 ms (aorta_blood inverts); kroell 6.67 stops at 10.8 ms.
   bool organ_contact = false;
   /// Tie tolerance of the organ glues (couplings TiedContactSpec::max_gap_m) [m]; 0 = the
   /// couplings default, half the master part's mean edge. At that default most glue slaves are
