@@ -1,6 +1,6 @@
 // costa describe --body [--resolution coarse|standard] [--deformable LIST|all] [--cavity C]
 //                       [--posture P] [--mass-scaling-dt S] [--rib-material M] [--no-organs]
-//                       [--organ-wall-fit] [--organ-contact] [--out DIR] [--vtk] [--json]
+//                       [--organ-wall-fit] [--organ-contact] [--heart-blood solid|fluid_cavity] [--out DIR] [--vtk] [--json]
 //
 // The hybrid body (models/body) without running it: per segment the hybrid mass, the FE mass and
 // the rigid core mass; per FE part its segment, element type and count, mass (ρV₀ solids,
@@ -54,10 +54,25 @@ double partMass(const fe::Mesh& mesh, const fe::ElementBlock& blk) {
 double blockStableStep(const fe::Mesh& mesh, std::size_t b, const fe::SolverOptions& options) {
   fe::Mesh one = mesh;
   one.blocks = {mesh.blocks[b]};
+  one.fluidCavities.clear();  // a cavity's own bound is reported by cavityStableSteps, not per block
   const fe::ExplicitSolver solver(one, {}, options);
   fe::State s = solver.initialState();
   solver.internalForces(s);
   return s.controlling.element >= 0 ? s.controlling.dt : std::numeric_limits<double>::infinity();
+}
+
+// Each fluid cavity's stable step alone (its rank-one bound 2/omega on the lumped masses,
+// deformable/elements/fluid_cavity.h), no element blocks [s].
+std::vector<double> cavityStableSteps(const fe::Mesh& mesh, const fe::SolverOptions& options) {
+  if (mesh.fluidCavities.empty()) return {};
+  fe::Mesh cavities_only = mesh;
+  cavities_only.blocks.clear();
+  const fe::ExplicitSolver solver(cavities_only, {}, options);
+  fe::State s = solver.initialState();
+  solver.internalForces(s);
+  std::vector<double> dt;
+  for (const auto& c : s.cavities) dt.push_back(c.dt);
+  return dt;
 }
 
 std::set<std::string> splitList(const std::string& s) {
@@ -94,6 +109,10 @@ int describeBody(int argc, char** argv) {
   app.add_flag("--no-organs", no_organs, "the thorax without its contents (BodyOptions::organs = false)");
   app.add_flag("--organ-wall-fit", organ_wall_fit, "fit the organs inside the thoracic wall (BodyOptions::organ_wall_fit)");
   app.add_flag("--organ-contact", organ_contact, "organ surface contacts (needs --organ-wall-fit)");
+  std::string heart_blood = "solid";
+  app.add_option("--heart-blood", heart_blood,
+                 "the heart's blood: solid (hexes) or fluid_cavity (BodyOptions::organ_heart_blood)")
+      ->check(CLI::IsMember({"solid", "fluid_cavity"}));
   app.add_option("--out", out_dir, "folder for the skeleton URDF (and body.vtm) (default runs/describe_body)");
   app.add_flag("--vtk", vtk, "write OUT/body.vtm (the body at t = 0, one block per part and link)");
   app.add_flag("--json", json, "print one JSON object instead of the tables");
@@ -113,6 +132,7 @@ int describeBody(int argc, char** argv) {
     o.organs = !no_organs;
     o.organ_wall_fit = organ_wall_fit;
     o.organ_contact = organ_contact;
+    o.organ_heart_blood = heart_blood;
     std::set<std::string> chosen = splitList(deformable);
     if (chosen.count("all")) {
       chosen.clear();
@@ -171,6 +191,19 @@ int describeBody(int argc, char** argv) {
       parts.push_back(p);
     }
     out["parts"] = parts;
+    Json cavities = Json::array();
+    const std::vector<double> cavity_dt = cavityStableSteps(mesh, body.solver_options);
+    for (std::size_t i = 0; i < cavity_dt.size(); ++i) {
+      const fe::FluidCavity& c = mesh.fluidCavities[i];
+      const double dt = body.solver_options.dtSafety * cavity_dt[i];
+      if (dt < dt_min) {
+        dt_min = dt;
+        dt_part = "fluid cavity " + c.name;
+      }
+      cavities.push_back({{"name", c.name}, {"fluid_mass_kg", c.fluidMass_kg}, {"volume_m3", c.refVolume_m3},
+                          {"bulk_modulus_Pa", c.bulkModulus_Pa}, {"stable_dt_s", dt}});
+    }
+    out["fluid_cavities"] = cavities;
     out["quality_limits"] = {{"min_scaled_jacobian", limits.min_scaled_jacobian},
                              {"max_aspect_ratio", limits.max_aspect_ratio},
                              {"min_angle_deg", limits.min_angle_deg},
@@ -215,6 +248,10 @@ int describeBody(int argc, char** argv) {
                     q ? std::to_string(p["quality"]["max_aspect_ratio"].get<double>()).substr(0, 5).c_str() : "-", angles,
                     q ? std::to_string(p["quality"]["outside_limits"].get<int>()).c_str() : "-");
       }
+      for (const auto& c : cavities)
+        std::printf("fluid cavity %-11.11s fluid %.4f kg, V0 %.4g m^3, K %.3g Pa, dt %.4g s\n",
+                    c["name"].get<std::string>().c_str(), c["fluid_mass_kg"].get<double>(),
+                    c["volume_m3"].get<double>(), c["bulk_modulus_Pa"].get<double>(), c["stable_dt_s"].get<double>());
       std::printf("\nstable time step %.4g s (part %s); quality limits: scaled Jacobian >= %.2f (> 0 required), "
                   "aspect ratio <= %.0f, face angles %.0f..%.0f deg\n",
                   dt_min, dt_part.c_str(), limits.min_scaled_jacobian, limits.max_aspect_ratio, limits.min_angle_deg,

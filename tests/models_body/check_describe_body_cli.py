@@ -31,6 +31,25 @@ check(steps and abs(min(steps) - body_dt) <= 1e-12 * body_dt, f"body step {body_
 muscles = [q for q in d["parts"] if q["element_type"] == "discrete"]
 check(len(muscles) > 0, "no discrete (muscle) parts in the thorax")
 check(any(q["stable_dt_s"] is None for q in muscles), "no slack-muscle part reported as setting no limit (null)")
+check(d.get("fluid_cavities") == [], "the default (solid blood) body lists fluid cavities")
+
+# The fluid-cavity heart: no heart_blood part, one cavity with a positive fluid mass and its own step
+# (not folded into the heart's per-part step), and the body step still the least of all.
+p = subprocess.run([costa, "describe", "--body", "--deformable", "thorax", "--heart-blood", "fluid_cavity", "--json",
+                    "--out", out_dir], capture_output=True, text=True)
+check(p.returncode == 0, f"fluid cavity: exit {p.returncode}: {p.stderr[-2000:]}")
+if p.returncode == 0:
+    f = json.loads(p.stdout)
+    names = [q["name"] for q in f["parts"]]
+    check("heart_blood" not in names, "fluid cavity: a heart_blood part is still listed")
+    cav = f.get("fluid_cavities", [])
+    check(len(cav) == 1 and cav[0]["name"] == "heart_blood" and cav[0]["fluid_mass_kg"] > 0, f"fluid cavity: {cav}")
+    heart = [q for q in f["parts"] if q["name"] == "heart"]
+    check(heart and cav and heart[0]["stable_dt_s"] < cav[0]["stable_dt_s"],
+          "fluid cavity: the heart's part step is not its own element step (cavity bound folded in?)")
+    all_steps = [q["stable_dt_s"] for q in f["parts"] if q["stable_dt_s"] is not None] + [c["stable_dt_s"] for c in cav]
+    check(abs(min(all_steps) - f["stable_dt_s"]["dt_s"]) <= 1e-12 * f["stable_dt_s"]["dt_s"],
+          "fluid cavity: the body step is not the least part/cavity step")
 if failures:
     print("\n".join(failures))
     sys.exit(1)
