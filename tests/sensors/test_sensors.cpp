@@ -150,7 +150,11 @@ TEST(ChestBand, AimLineSeesALocalDentThatTheExtentMisses) {
   spec.nodes = iota(kRing);
   spec.direction_G = SensorVec3(-1, 0, 0);
   spec.has_aim = true;
-  spec.aim_point_G = SensorVec3(0.5, 0.0, 0.07);  // on the axis, off the band's plane
+  // The impact axis must pass through the band's strip (its plane ± half the mean ring edge,
+  // cases/harness/sensors.cpp): an axis parallel to the plane 70 mm above it reads the extent.
+  spec.aim_point_G = SensorVec3(0.5, 0.0, 0.07);
+  EXPECT_FALSE(ChestBand(spec, X).usesAimLine());
+  spec.aim_point_G = SensorVec3(0.5, 0.0, 0.0);  // on the axis, in the band's plane
   ChestBand band(spec, X);
   ASSERT_TRUE(band.usesAimLine());
   EXPECT_NEAR(band.initial().aim_half_width_m, 2 * kR, 1e-12);  // node at θ = 0 on the line
