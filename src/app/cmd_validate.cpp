@@ -220,6 +220,12 @@ std::vector<Row> rowsOf(const ValidationRun& run) {
         which = s["responses"]["chest_deflection"].value("band", std::string());
       r.value += ", " + fmt(1000.0 * band, 0) + " mm" + (which.empty() ? "" : " (" + which + ")");
     }
+  } else if (run.family == "pendulum" && run.variant == "compigne") {
+    // The shoulder pendulum: the thesis (4.3.3, Figures 4.14/4.16) and Compigne 2004 report the
+    // bone and impactor distances, not a chest band; the impactor–T1 decrease is the one every
+    // run writes (cases/pendulum "impactor_T1_deflection").
+    r.response = "peak impact force, impactor–T1 deflection";
+    r.value = forceText(s) + ", " + fmt(1000.0 * peakOf(s, "impactor_T1_deflection"), 1) + " mm";
   } else if (run.family == "pendulum") {
     r.response = "peak impact force, deflection";
     r.value = forceText(s) + ", " + fmt(1000.0 * deflectionOf(s), 0) + " mm" + bandPastReference(s);

@@ -92,6 +92,16 @@ TEST(Validate, CoarseMatrixHasEveryRunAndNoFailure) {
       EXPECT_NE(r[4], "–");
     }
   EXPECT_TRUE(rated);
+  // The shoulder pendulum reports the impactor–T1 deflection (thesis 4.3.3), not a chest band's.
+  int shoulder = 0;
+  for (const auto& r : rows)
+    if (r[0].rfind("pendulum compigne", 0) == 0) {
+      ++shoulder;
+      EXPECT_EQ(r[1], "peak impact force, impactor–T1 deflection") << r[0];
+      EXPECT_NE(r[2].find(" mm"), std::string::npos) << r[2];
+      EXPECT_EQ(r[2].find("nan"), std::string::npos) << r[2];
+    }
+  EXPECT_EQ(shoulder, 3);
   std::ifstream md(out + "/validation.md");
   ASSERT_TRUE(md.good());
   std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
