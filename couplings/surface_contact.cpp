@@ -141,7 +141,7 @@ NodeToSegmentPass::NodeToSegmentPass(const fe::Mesh& mesh, std::vector<int> slav
     const double h = segmentThickness(mesh_, segs_[k]);
     segMinEdge_[k] = h > 0 ? std::min(mn, h) : mn;
   }
-  margin_ = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
+  schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
   candStart_.assign(slaves_.size() + 1, 0);
   passNodes_ = slaves_;
   for (const SurfaceSegment& sg : segs_)
@@ -151,7 +151,7 @@ NodeToSegmentPass::NodeToSegmentPass(const fe::Mesh& mesh, std::vector<int> slav
 }
 
 void NodeToSegmentPass::search(const fe::State& s) {
-  grid_.build(segs_, s.x, margin_);
+  grid_.build(segs_, s.x, schedule_.margin_m);
   // Candidates: segments whose inflated box holds the node, other than the node's own faces.
   cand_.clear();
   candStart_[0] = 0;
@@ -164,8 +164,7 @@ void NodeToSegmentPass::search(const fe::State& s) {
     candStart_[k + 1] = static_cast<int>(cand_.size());
   }
   // Next search: when Σ 2·v_max·dt (per step) reaches s, or after max_search_interval steps.
-  budget_ = margin_;
-  stepsToSearch_ = spec_.max_search_interval;
+  schedule_.restart(spec_.max_search_interval);
 }
 
 Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& live, double dt0, double dt_avg,
@@ -174,12 +173,8 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
   // the pass's nodes): the candidates hold until the margin is used up.
   double vmax = 0;
   for (int v : passNodes_) vmax = std::max(vmax, at(s.v, v).norm());
-  budget_ -= 2.0 * vmax * (s.dt > 0 ? s.dt : 0.0);
-  const bool first = !searched_;
-  if (!searched_ || budget_ <= 0 || --stepsToSearch_ <= 0) {
-    search(s);
-    searched_ = true;
-  }
+  const bool first = !schedule_.searched;
+  if (schedule_.due(vmax, s.dt)) search(s);
   if (first) depth0_.assign(slaves_.size(), 0.0);
   Vec3 resultant = Vec3::Zero();
   const double inv_dt0_sq = 1.0 / (dt0 * dt0);
@@ -376,7 +371,7 @@ FaceToSegmentPass::FaceToSegmentPass(const fe::Mesh& mesh, std::vector<SurfaceSe
     const double h = segmentThickness(mesh_, segs_[k]);
     segMinEdge_[k] = h > 0 ? std::min(mn, h) : mn;
   }
-  margin_ = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
+  schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
   faceRho_ = arealDensity(mesh_, faces_, n_, gx_, gw_);
   segRho_ = arealDensity(mesh_, segs_, n_, gx_, gw_);
   faceMassRho_ = faceDensity(mesh_, faces_, n_, gx_, gw_);
@@ -425,7 +420,7 @@ Vec3 FaceToSegmentPass::pointPosition(const fe::State& s, int p) const {
 }
 
 void FaceToSegmentPass::search(const fe::State& s) {
-  grid_.build(segs_, s.x, margin_);
+  grid_.build(segs_, s.x, schedule_.margin_m);
   // Candidates: segments whose inflated box holds the point, other than those sharing a node
   // with the point's own face.
   cand_.clear();
@@ -440,8 +435,7 @@ void FaceToSegmentPass::search(const fe::State& s) {
     });
     candStart_[p + 1] = static_cast<int>(cand_.size());
   }
-  budget_ = margin_;
-  stepsToSearch_ = spec_.max_search_interval;
+  schedule_.restart(spec_.max_search_interval);
 }
 
 Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& live, double dt0, double dt_avg,
@@ -449,12 +443,8 @@ Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
   // Search bookkeeping as NodeToSegmentPass (a point moves no faster than its face's nodes).
   double vmax = 0;
   for (int v : passNodes_) vmax = std::max(vmax, at(s.v, v).norm());
-  budget_ -= 2.0 * vmax * (s.dt > 0 ? s.dt : 0.0);
-  const bool first = !searched_;
-  if (!searched_ || budget_ <= 0 || --stepsToSearch_ <= 0) {
-    search(s);
-    searched_ = true;
-  }
+  const bool first = !schedule_.searched;
+  if (schedule_.due(vmax, s.dt)) search(s);
   const int np = pointCount();
   if (first) depth0_.assign(static_cast<std::size_t>(np), 0.0);
   Vec3 resultant = Vec3::Zero();

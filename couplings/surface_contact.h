@@ -160,6 +160,26 @@ SegmentProjection projectOnSegment(const std::array<Vec3, 4>& x, const Vec3& p);
 /// The same quantities at given (ξ, η) (no projection).
 SegmentProjection evaluateSegment(const std::array<Vec3, 4>& x, double xi, double eta);
 
+/// When a pass redoes its candidate search (header, SEARCH): on its first step, once Σ 2·v_max·dt
+/// since the last search reaches the margin s [m], or after max_search_interval steps.
+struct SearchSchedule {
+  double margin_m = 0;  ///< s [m]
+  double budget_m = 0;  ///< margin left since the last search [m]
+  long steps_left = 0;
+  bool searched = false;
+  /// Spends this step's closing distance 2·v_max·dt; true when the search is due.
+  bool due(double vmax, double dt) {
+    budget_m -= 2.0 * vmax * (dt > 0 ? dt : 0.0);
+    return !searched || budget_m <= 0 || --steps_left <= 0;
+  }
+  /// After a search: the full margin and interval again.
+  void restart(int max_search_interval) {
+    budget_m = margin_m;
+    steps_left = max_search_interval;
+    searched = true;
+  }
+};
+
 /// One node-to-segment interface (one pass: slave nodes → master segments).
 class NodeToSegmentPass {
 public:
@@ -180,11 +200,8 @@ private:
   std::vector<int> slaves_;
   std::vector<SurfaceSegment> segs_;
   SurfaceContactSpec spec_;
-  double margin_ = 0;
+  SearchSchedule schedule_;
   std::vector<int> candStart_, cand_;  ///< CSR: candidates of slave k
-  long stepsToSearch_ = 0;
-  double budget_ = 0;          ///< margin left since the last search [m]
-  bool searched_ = false;
   std::vector<int> passNodes_;  ///< slaves and segment nodes (for v_max each step)
   SegmentGrid grid_;  ///< search workspace
   std::vector<double> segMinEdge_;  ///< depth limit × 2: min(shortest edge, element thickness) [m]
@@ -229,14 +246,11 @@ private:
   SurfaceContactSpec spec_;
   int n_ = 2, nn_ = 4;
   std::array<double, 4> gx_{}, gw_{};  ///< 1-D Gauss abscissae and weights (n_ used)
-  double margin_ = 0;
+  SearchSchedule schedule_;
   std::vector<double> faceRho_, segRho_;  ///< ρ_a = m_a/A_a at each face's / segment's 4 nodes [kg/m²] (cap)
   std::vector<double> faceMassRho_, segMassRho_;  ///< ρ_f = (ρ_e V_e/2)/A_f per face / segment [kg/m²]
   std::vector<double> pointW_, pointMass_, pointSlaveInv_;  ///< w_p [m²], m_p [kg], Σ N_a/ρ_a [m²/kg]
   std::vector<int> candStart_, cand_;
-  long stepsToSearch_ = 0;
-  double budget_ = 0;
-  bool searched_ = false;
   std::vector<int> passNodes_;
   SegmentGrid grid_;
   std::vector<double> segMinEdge_;
