@@ -55,13 +55,15 @@ std::string outDir(const std::string& name) {
   return std::string(COSTA_BINARY_DIR) + "/tests_pendulum/" + name;
 }
 
-PendulumResult runCoarse(const std::string& setup, double speed = 0, bool report = false) {
+// `tag` makes the run folder the test's own: tests that run the same set-up must not share one
+// (ctest -j2 ran two chung runs into one folder: "summary.json: rename failed").
+PendulumResult runCoarse(const std::string& setup, double speed = 0, bool report = false, const std::string& tag = "") {
   PendulumSpec spec;
   spec.setup = setup;
   spec.speed_m_per_s = speed;
   spec.resolution = "coarse";
   spec.progress = false;
-  spec.out_dir = outDir(setup + (speed > 0 ? "_" + std::to_string(speed) : ""));
+  spec.out_dir = outDir(setup + (speed > 0 ? "_" + std::to_string(speed) : "") + tag);
   Settings settings;
   settings.set("vtk_interval_s=0");
   settings.set(std::string("report=") + (report ? "true" : "false"));
@@ -162,7 +164,7 @@ TEST(Pendulum, RatesWhereACorridorExistsAndWritesTheReport) {
 
 TEST(Pendulum, NoCorridorMeansReportedNotRated) {
   for (const auto& [setup, speed] : std::vector<std::pair<std::string, double>>{{"chung", 0}, {"viano-thorax", 6.5}}) {
-    const PendulumResult r = runCoarse(setup, speed);
+    const PendulumResult r = runCoarse(setup, speed, false, "_no_corridor");
     ASSERT_EQ(r.status, "completed");
     EXPECT_TRUE(r.summary["ratings"].empty()) << setup;
     EXPECT_TRUE(r.summary.contains("ratings_note")) << setup;
