@@ -142,19 +142,31 @@ void CoupledSimulation::addSurfaceContact(const SurfaceContactSpec& spec) {
   if (spec.slave_points == SlavePoints::kFaceGauss && (spec.face_gauss_order < 1 || spec.face_gauss_order > 4))
     throw InputError(where + ": face_gauss_order must be 1..4");
   SurfaceContact sc;
+  // Masters: hex boundary quads and shells (two-sided, surface_contact.h "SHELL MASTERS"). The
+  // reverse pass of a symmetric contact takes the master's hex faces and boundary nodes only: a
+  // shell part cannot be a slave.
+  const std::vector<SurfaceSegment> masterSegs = contactSegments(mesh, spec.master_part);
+  if (surfaceNodes(mesh, spec.slave_part).empty())
+    throw InputError(where + ": the slave part '" + mesh.parts[static_cast<std::size_t>(spec.slave_part)].name +
+                     "' has no solid boundary (a shell or beam part cannot be a slave)");
+  if (spec.symmetric && surfaceSegments(mesh, spec.master_part).size() != masterSegs.size())
+    throw InputError(where + ": symmetric needs a master part of hexes only (its shells cannot be slaves)");
   if (spec.slave_points == SlavePoints::kFaceGauss) {
-    sc.facePasses.emplace_back(mesh, surfaceSegments(mesh, spec.slave_part), surfaceSegments(mesh, spec.master_part),
-                               spec);
+    sc.facePasses.emplace_back(mesh, surfaceSegments(mesh, spec.slave_part), masterSegs, spec);
     if (spec.symmetric)
       sc.facePasses.emplace_back(mesh, surfaceSegments(mesh, spec.master_part),
                                  surfaceSegments(mesh, spec.slave_part), spec);
   } else {
-    sc.passes.emplace_back(mesh, surfaceNodes(mesh, spec.slave_part), surfaceSegments(mesh, spec.master_part), spec);
+    sc.passes.emplace_back(mesh, surfaceNodes(mesh, spec.slave_part), masterSegs, spec);
     if (spec.symmetric)
       sc.passes.emplace_back(mesh, surfaceNodes(mesh, spec.master_part), surfaceSegments(mesh, spec.slave_part), spec);
   }
+  // The nodes whose contact forces are counted (work): both parts' boundary nodes and the
+  // master segments' nodes (a shell part's nodes are not surfaceNodes).
   sc.nodes = surfaceNodes(mesh, spec.slave_part);
   for (int v : surfaceNodes(mesh, spec.master_part)) sc.nodes.push_back(v);
+  for (const SurfaceSegment& sg : masterSegs)
+    for (int v : sg.nodes) sc.nodes.push_back(v);
   std::sort(sc.nodes.begin(), sc.nodes.end());
   sc.nodes.erase(std::unique(sc.nodes.begin(), sc.nodes.end()), sc.nodes.end());
   sc.f.assign(3 * sc.nodes.size(), 0.0);

@@ -122,10 +122,62 @@ double segmentThickness(const fe::Mesh& mesh, const SurfaceSegment& seg) {
   return std::fabs((co - cf).dot(n)) / 4.0;
 }
 
+std::vector<SurfaceSegment> contactSegments(const fe::Mesh& mesh, int part) {
+  std::vector<SurfaceSegment> segs = surfaceSegments(mesh, part);
+  for (std::size_t b = 0; b < mesh.blocks.size(); ++b) {
+    const fe::ElementBlock& blk = mesh.blocks[b];
+    if (blk.part != part || blk.type != fe::ElementType::kShell4) continue;
+    for (int e = 0; e < blk.size(); ++e) {
+      SurfaceSegment sg;
+      for (int j = 0; j < 4; ++j) sg.nodes[j] = blk.conn[static_cast<std::size_t>(4 * e + j)];
+      sg.block = static_cast<int>(b);
+      sg.element = e;
+      segs.push_back(sg);
+    }
+  }
+  return segs;
+}
+
+double segmentHalfThickness(const fe::Mesh& mesh, const SurfaceSegment& seg) {
+  if (seg.block < 0 || seg.block >= static_cast<int>(mesh.blocks.size())) return 0;
+  const fe::ElementBlock& blk = mesh.blocks[static_cast<std::size_t>(seg.block)];
+  if (blk.type != fe::ElementType::kShell4) return 0;
+  const fe::Part& part = mesh.parts[static_cast<std::size_t>(blk.part)];
+  if (part.section < 0 || part.section >= static_cast<int>(mesh.shellSections.size())) return 0;
+  return 0.5 * mesh.shellSections[static_cast<std::size_t>(part.section)].thickness;
+}
+
+namespace {
+
+/// Penetration of a point p into a segment at its projection pr (header): a hex face δ = −(p − x)·n
+/// (normal n); a shell (half thickness h > 0) δ = h − σ g with g = (p − x)·n and the side σ from
+/// the kept side normal `side` (3 doubles, 0 = none: σ = sign g, g = 0 → +1), the contact normal
+/// σ n written to *normal. Returns δ [m].
+double penetration(const Vec3& p, const SegmentProjection& pr, double h, const double* side, Vec3* normal) {
+  const double g = (p - pr.point).dot(pr.normal);
+  if (!(h > 0)) {
+    *normal = pr.normal;
+    return -g;
+  }
+  const double kept = side[0] * pr.normal[0] + side[1] * pr.normal[1] + side[2] * pr.normal[2];
+  const double sigma = kept != 0 ? (kept > 0 ? 1.0 : -1.0) : (g < 0 ? -1.0 : 1.0);
+  *normal = sigma * pr.normal;
+  return h - sigma * g;
+}
+
+/// After a slave's candidate loop: keep σn of the chosen shell segment, or forget the side (no
+/// in-face shell candidate within the depth limit, or a hex face chosen).
+void keepSide(double* side, bool shell, const Vec3& n) {
+  for (int d = 0; d < 3; ++d) side[d] = shell ? n[d] : 0.0;
+}
+
+}  // namespace
+
 NodeToSegmentPass::NodeToSegmentPass(const fe::Mesh& mesh, std::vector<int> slave_nodes,
                                      std::vector<SurfaceSegment> segments, const SurfaceContactSpec& spec)
     : mesh_(mesh), slaves_(std::move(slave_nodes)), segs_(std::move(segments)), spec_(spec) {
-  if (segs_.empty()) throw InputError("surface contact '" + spec.name + "': the master part has no hex faces");
+  if (segs_.empty())
+    throw InputError("surface contact '" + spec.name + "': the master part has no hex faces or shells");
   // Default margin: the mean segment edge. Depth limit per segment (header, "thickness limit"):
   // half the least of its shortest edge and its element's thickness behind it (reference
   // configuration).
@@ -142,6 +194,8 @@ NodeToSegmentPass::NodeToSegmentPass(const fe::Mesh& mesh, std::vector<int> slav
     segMinEdge_[k] = h > 0 ? std::min(mn, h) : mn;
   }
   schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
+  halfT_.resize(segs_.size());
+  for (std::size_t k = 0; k < segs_.size(); ++k) halfT_[k] = segmentHalfThickness(mesh_, segs_[k]);
   candStart_.assign(slaves_.size() + 1, 0);
   passNodes_ = slaves_;
   for (const SurfaceSegment& sg : segs_)
@@ -175,7 +229,10 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
   for (int v : passNodes_) vmax = std::max(vmax, at(s.v, v).norm());
   const bool first = !schedule_.searched;
   if (schedule_.due(vmax, s.dt)) search(s);
-  if (first) depth0_.assign(slaves_.size(), 0.0);
+  if (first) {
+    depth0_.assign(slaves_.size(), 0.0);
+    side_.assign(3 * slaves_.size(), 0.0);
+  }
   Vec3 resultant = Vec3::Zero();
   const double inv_dt0_sq = 1.0 / (dt0 * dt0);
   for (std::size_t k = 0; k < slaves_.size(); ++k) {
@@ -185,6 +242,8 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
     int best = -1;
     double bestDepth = 0;
     Projection bestProj;
+    Vec3 bestN = Vec3::Zero();  // contact normal: n (hex face) or σn (shell)
+    double* side = &side_[3 * k];
     for (int q = candStart_[k]; q < candStart_[k + 1]; ++q) {
       const SurfaceSegment& sg = segs_[cand_[q]];
       if (!s.blocks[sg.block].status.empty() && s.blocks[sg.block].status[sg.element] != 0) continue;
@@ -192,7 +251,8 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
                                   at(s.x, sg.nodes[3])};
       const Projection pr = project(x, p);
       if (std::fabs(pr.xi) > 1 + 1e-6 || std::fabs(pr.eta) > 1 + 1e-6) continue;
-      const double depth = -(p - pr.point).dot(pr.normal);
+      Vec3 nc;
+      const double depth = penetration(p, pr, halfT_[cand_[q]], side, &nc);
       if (depth > 0.5 * segMinEdge_[cand_[q]]) continue;
       // The nearest face decides (least |gap|): a node just outside the top face of an edge is
       // not "inside" the side face below that edge.
@@ -200,8 +260,10 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
         best = cand_[q];
         bestDepth = depth;
         bestProj = pr;
+        bestN = nc;
       }
     }
+    keepSide(side, best >= 0 && halfT_[best] > 0, bestN);
     // Initial penetration (track_initial_penetration): δ₀ at the first step; afterwards
     // δ₀ ← min(δ₀, max(δ, 0)) (the node backing out lowers it) and the penetration is δ − δ₀.
     const double raw = best >= 0 ? bestDepth : 0.0;
@@ -245,7 +307,7 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
     // limit ω·dt < 2, for a master node much lighter than its segment's mean); c = 2ζ√(k m_s).
     const double kp = spec_.soft_scale * m * inv_dt0_sq;
     const double cd = 2.0 * spec_.damping_ratio * std::sqrt(kp * ms);
-    const Vec3& n = bestProj.normal;
+    const Vec3& n = bestN;
     const Vec3 v_rel = at(s.v, node) - vm;
     const double rate = -n.dot(v_rel);
     const double fn = std::max(0.0, kp * bestDepth + cd * rate);
@@ -327,7 +389,8 @@ std::vector<double> arealDensity(const fe::Mesh& mesh, const std::vector<Surface
 }
 
 /// ρ_f = (ρ_e V₀,e / 2) / A_f per face [kg/m²]: the part of its hex's mass lumped at the face's 4
-/// nodes (equal split, MeshBuilder::build) over the face's reference area (n×n rule).
+/// nodes (equal split, MeshBuilder::build) over the face's reference area (n×n rule); a shell's
+/// quad ρ t A₀ / A_f (all of the shell's mass is at its 4 nodes).
 std::vector<double> faceDensity(const fe::Mesh& mesh, const std::vector<SurfaceSegment>& faces, int n,
                                 const std::array<double, 4>& gx, const std::array<double, 4>& gw) {
   std::vector<double> rho(faces.size(), 0.0);
@@ -335,7 +398,11 @@ std::vector<double> faceDensity(const fe::Mesh& mesh, const std::vector<SurfaceS
     const SurfaceSegment& f = faces[k];
     const fe::ElementBlock& blk = mesh.blocks[static_cast<std::size_t>(f.block)];
     const double rho_e = fe::densityOf(mesh.materials[static_cast<std::size_t>(mesh.parts[blk.part].material)]);
-    const double m_half = 0.5 * rho_e * blk.refVolume[static_cast<std::size_t>(f.element)];
+    // A hex face carries half its hex's mass; a shell all of its own, ρ t A₀ (refVolume = A₀).
+    const double m_half = blk.type == fe::ElementType::kShell4
+                              ? 2.0 * segmentHalfThickness(mesh, f) * rho_e *
+                                    blk.refVolume[static_cast<std::size_t>(f.element)]
+                              : 0.5 * rho_e * blk.refVolume[static_cast<std::size_t>(f.element)];
     const std::array<Vec3, 4> x = faceX(mesh.X, f);
     double area = 0;
     for (int j = 0; j < n; ++j)
@@ -351,7 +418,7 @@ FaceToSegmentPass::FaceToSegmentPass(const fe::Mesh& mesh, std::vector<SurfaceSe
                                      std::vector<SurfaceSegment> segments, const SurfaceContactSpec& spec)
     : mesh_(mesh), faces_(std::move(slave_faces)), segs_(std::move(segments)), spec_(spec) {
   const std::string where = "surface contact '" + spec.name + "'";
-  if (segs_.empty()) throw InputError(where + ": the master part has no hex faces");
+  if (segs_.empty()) throw InputError(where + ": the master part has no hex faces or shells");
   if (faces_.empty()) throw InputError(where + ": slave_points = kFaceGauss needs hex faces on the slave part");
   if (spec.face_gauss_order < 1 || spec.face_gauss_order > 4)
     throw InputError(where + ": face_gauss_order must be 1..4, got " + std::to_string(spec.face_gauss_order));
@@ -372,6 +439,8 @@ FaceToSegmentPass::FaceToSegmentPass(const fe::Mesh& mesh, std::vector<SurfaceSe
     segMinEdge_[k] = h > 0 ? std::min(mn, h) : mn;
   }
   schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
+  halfT_.resize(segs_.size());
+  for (std::size_t k = 0; k < segs_.size(); ++k) halfT_[k] = segmentHalfThickness(mesh_, segs_[k]);
   faceRho_ = arealDensity(mesh_, faces_, n_, gx_, gw_);
   segRho_ = arealDensity(mesh_, segs_, n_, gx_, gw_);
   faceMassRho_ = faceDensity(mesh_, faces_, n_, gx_, gw_);
@@ -446,7 +515,10 @@ Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
   const bool first = !schedule_.searched;
   if (schedule_.due(vmax, s.dt)) search(s);
   const int np = pointCount();
-  if (first) depth0_.assign(static_cast<std::size_t>(np), 0.0);
+  if (first) {
+    depth0_.assign(static_cast<std::size_t>(np), 0.0);
+    side_.assign(3 * static_cast<std::size_t>(np), 0.0);
+  }
   Vec3 resultant = Vec3::Zero();
   const double inv_dt0_sq = 1.0 / (dt0 * dt0);
   for (int p = 0; p < np; ++p) {
@@ -464,19 +536,24 @@ Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
     int best = -1;
     double bestDepth = 0;
     SegmentProjection bestProj;
+    Vec3 bestN = Vec3::Zero();
+    double* side = &side_[3 * static_cast<std::size_t>(p)];
     for (int q = candStart_[p]; q < candStart_[p + 1]; ++q) {
       const SurfaceSegment& sg = segs_[cand_[q]];
       if (!s.blocks[sg.block].status.empty() && s.blocks[sg.block].status[sg.element] != 0) continue;
       const SegmentProjection pr = projectOnSegment(faceX(s.x, sg), xp);
       if (std::fabs(pr.xi) > 1 + 1e-6 || std::fabs(pr.eta) > 1 + 1e-6) continue;
-      const double depth = -(xp - pr.point).dot(pr.normal);
+      Vec3 nc;
+      const double depth = penetration(xp, pr, halfT_[cand_[q]], side, &nc);
       if (depth > 0.5 * segMinEdge_[cand_[q]]) continue;
       if (best < 0 || std::fabs(depth) < std::fabs(bestDepth)) {
         best = cand_[q];
         bestDepth = depth;
         bestProj = pr;
+        bestN = nc;
       }
     }
+    keepSide(side, best >= 0 && halfT_[best] > 0, bestN);
     // Initial penetration per point (IGNORE = 1), as NodeToSegmentPass.
     const double raw = best >= 0 ? bestDepth : 0.0;
     double& d0 = depth0_[static_cast<std::size_t>(p)];
@@ -516,7 +593,7 @@ Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
     // k_p = SOFSCL·min(m_p, m̄_p)/dt₀², capped at μ_p/dt₀²; c = 2ζ√(k_p m_p).
     const double kp = spec_.soft_scale * m * inv_dt0_sq;
     const double cd = 2.0 * spec_.damping_ratio * std::sqrt(kp * ms);
-    const Vec3& n = bestProj.normal;
+    const Vec3& n = bestN;
     const Vec3 v_rel = vs - vm;
     const double rate = -n.dot(v_rel);
     const double fn = std::max(0.0, kp * bestDepth + cd * rate);

@@ -97,6 +97,33 @@
 // work (closed surfaces have about as many faces as nodes); in the coarse hybrid body's
 // viano-thorax impact (organ contacts only) 3.7× the node version's wall time at n = 2, 5× at
 // n = 3 (shared machine, indicative).
+//
+// SHELL MASTERS (since 2026-12-14). The master part's Belytschko–Tsay shells (ElementType::kShell4)
+// are master segments too (contactSegments: its hex boundary quads, then its shell quads, the
+// normal n = x_ξ × x_η by the shell's node order). A shell's contact surfaces lie half its
+// thickness t (ShellSection::thickness, reference value, not updated with thinning) on EACH side
+// of its mid-surface: the contact thickness of a shell is its shell thickness and the automatic
+// contacts offset the contact surface by half of it on both sides (LS-DYNA: "Contact thickness",
+// dynasupport.com/howtos/contact/contact-thickness — SST/MST = 0 takes the shell's thickness;
+// the 40 % edge-length cap there is for single-surface contacts only, not applied here). So a
+// shell master is TWO-SIDED, whatever its node order: a slave at signed mid-surface distance
+// g = (p − x)·n on side σ = ±1 penetrates by δ = t/2 − σ g and is pushed along σ n. SIDE MEMORY
+// (no snag through): each slave (node or Gauss point) keeps the world normal σ n of the side it
+// was on at its last step with an in-face shell candidate, and takes σ = sign(σn_kept · n) against
+// any shell segment (adjacent shells may be numbered either way); only a slave with no kept side
+// (its first step, or after a step with no in-face candidate within the depth limit, e.g. around
+// a free edge) takes σ = sign(g) (g = 0: +1). A slave pressed past the mid-surface therefore stays
+// on its side and is pushed back out, until its depth exceeds the limit (released, as a hex face
+// releases it). Depth limit: half the shell's shortest edge (segmentThickness is 0 for a shell:
+// no opposite face to be nearer to). A closed fluid-cavity tube (the great vessels with
+// organ_vessel_blood = fluid_cavity) is touched from outside: its outside is the side its
+// neighbours come from at t = 0, so the node order (inward or outward) does not matter.
+// Stiffness and damping are the hex master's: node-to-segment takes m̄_seg from the shell nodes'
+// masses (as for a hex face: the lumped nodal masses, a fluid cavity's ρV₀ included);
+// segment-based takes the shell's element mass per area ρ_g = ρ t A₀/A_g (ALL of a shell's mass
+// is lumped at its 4 nodes, shell4::lumpedMass, where a hex face carries half its hex's), so a
+// fluid cavity's mass behind a shell does not raise k. A shell part cannot be a slave (its nodes
+// are not surfaceNodes): `symmetric` needs hex faces on the master part.
 #pragma once
 
 #include <array>
@@ -120,7 +147,7 @@ enum class SlavePoints {
 struct SurfaceContactSpec {
   std::string name;
   int slave_part = 0;    ///< its boundary nodes are the slave nodes
-  int master_part = 1;   ///< its boundary quads are the master segments
+  int master_part = 1;   ///< its hex boundary quads and its shells (two-sided) are the master segments
   bool symmetric = false;  ///< also master_part's nodes against slave_part's faces
   double soft_scale = 0.1;
   double damping_ratio = 0;
@@ -140,6 +167,12 @@ struct SurfaceContactSpec {
 
 /// Boundary quads of the hexes of `part` (faces used by one element), outward normals.
 std::vector<SurfaceSegment> surfaceSegments(const fe::Mesh& mesh, int part);
+/// Master segments of `part` for the surface contact: surfaceSegments, then one quad per shell
+/// (kShell4) element of the part, in its node order (header, SHELL MASTERS).
+std::vector<SurfaceSegment> contactSegments(const fe::Mesh& mesh, int part);
+/// Half the contact thickness of a segment [m]: t/2 for a shell's quad (its section thickness),
+/// 0 for a hex face (its contact surface is the face itself).
+double segmentHalfThickness(const fe::Mesh& mesh, const SurfaceSegment& seg);
 /// Nodes on the boundary of the hex/tet blocks of `part`, ascending (coupled_simulation.cpp).
 std::vector<int> surfaceNodes(const fe::Mesh& mesh, int part);
 
@@ -206,6 +239,8 @@ private:
   SegmentGrid grid_;  ///< search workspace
   std::vector<double> segMinEdge_;  ///< depth limit × 2: min(shortest edge, element thickness) [m]
   std::vector<double> depth0_;      ///< δ₀ per slave (track_initial_penetration) [m]
+  std::vector<double> halfT_;       ///< t/2 per segment (0: hex face) [m]
+  std::vector<double> side_;        ///< kept side σn per slave (3 each; 0 = none) (SHELL MASTERS)
   int initialCount_ = 0;
   double initialMax_ = 0;
 
@@ -255,6 +290,7 @@ private:
   SegmentGrid grid_;
   std::vector<double> segMinEdge_;
   std::vector<double> depth0_;
+  std::vector<double> halfT_, side_;  ///< as NodeToSegmentPass (per segment / per point)
   int initialCount_ = 0;
   double initialMax_ = 0;
 };
