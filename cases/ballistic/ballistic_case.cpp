@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cases/harness/rigid_loop.h"
 #include "cases/harness/run_summary.h"
 #include "cases/harness/skeleton_contact.h"
 #include "cases/harness/table.h"
@@ -396,23 +397,14 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
 
   // ---- 7. the time loop (symplectic Euler, forces held over the step) -------------------------
   const double dt = spec.dt_s;
-  const long n_steps = static_cast<long>(std::ceil(spec.end_time_s / dt - 1e-9));
-  const long output_every = std::max(1L, static_cast<long>(std::llround(spec.output_interval_s / dt)));
-  const long summary_every = std::max(1L, static_cast<long>(std::llround(0.005 / dt)));
-  const long vtk_every = spec.vtk_interval_s > 0 ? std::max(1L, static_cast<long>(std::llround(spec.vtk_interval_s / dt))) : 0;
-  std::unique_ptr<VtkFrames> vtk;
-  std::vector<rc::EllipsoidPose> vtk_ellipsoids(static_cast<std::size_t>(skel.segmentCount()));
-  if (vtk_every > 0) {
-    vtk = std::make_unique<VtkFrames>(spec.out_dir);
-    vtk->writeObstacles(model);
-  }
+  const StepSchedule schedule =
+      StepSchedule::make(dt, spec.end_time_s, spec.output_interval_s, 0.005, spec.vtk_interval_s);
+  const long n_steps = schedule.steps;
+  std::unique_ptr<EllipsoidAnimation> vtk;
+  if (schedule.vtk_every > 0) vtk = std::make_unique<EllipsoidAnimation>(spec.out_dir, model, skel.segmentCount());
   Progress progress("ballistic " + cond.name, spec.end_time_s, spec.progress);
-  const auto& joints = skel.joints();
-  const auto& curves = skel.jointCurves();
   double joint_damping_J = 0.0, t_contact = -1.0, t_contact_end = -1.0, peak_F = 0.0;
-  analysis::Series force_t{{}, {}, "impact_force", "N"}, defl_t{{}, {}, "deflection", "m"};
-  analysis::Series ma_t{{}, {}, "projectile_force_ma", "N"}, disp_t{{}, {}, "projectile_displacement", "m"};
-  analysis::Series t1_t{{}, {}, "projectile_T1_deflection", "m"};
+  ImpactTraces traces("projectile");
   Vec3 v_prev = skel.velocity(k_proj).v_GB;
   std::string status = "completed";
   long n = 0;
@@ -445,7 +437,7 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
       // only "sternum to spine" measure: contact penetration plus segment motion) [m].
       const double deflection = disp - (skel.ellipsoidPose(k_target).p_GB - target0).dot(d);
       const double t1_defl = t1_dist0 - (face - skel.pose(k_neck).p_GB).norm();
-      if (n % output_every == 0 || n == n_steps) {
+      if (schedule.isOutputStep(n)) {
         std::size_t k = 0;
         row[k++] = t;
         row[k++] = F_d;
@@ -459,52 +451,28 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
         row[k++] = m_p * v_p.dot(d);
         row[k++] = bodyMomentum().dot(d);
         row[k++] = skel.energy().kinetic;
-        int count = 0;
-        double deepest = 0.0;
-        for (const auto& c : ev.contacts)
-          if (c.obstacle == j_p) {
-            ++count;
-            deepest = std::max(deepest, c.depth_m);
-          }
-        row[k++] = count;
-        row[k++] = deepest;
+        const ObstacleContacts on_projectile = obstacleContacts(ev, j_p);
+        row[k++] = on_projectile.count;
+        row[k++] = on_projectile.deepest_m;
         for (const char* seg : {"head", "upper_torso", "middle_torso"}) {
           const Vec3 x = skel.comLocation(skel.segmentIndex(seg));
           for (int q = 0; q < 3; ++q) row[k++] = x[q];
         }
         history.write(row);
-        force_t.t.push_back(t);
-        force_t.y.push_back(F_d);
-        ma_t.t.push_back(t);
-        ma_t.y.push_back(F_ma);
-        defl_t.t.push_back(t);
-        defl_t.y.push_back(deflection);
-        disp_t.t.push_back(t);
-        disp_t.y.push_back(disp);
-        t1_t.t.push_back(t);
-        t1_t.y.push_back(t1_defl);
+        traces.push(t, F_d, F_ma, deflection, disp, t1_defl);
       }
-      if (vtk && (n % vtk_every == 0 || n == n_steps)) {
-        for (int i = 0; i < skel.segmentCount(); ++i) {
-          const rigid::Pose E = skel.ellipsoidPose(i);
-          vtk_ellipsoids[static_cast<std::size_t>(i)] = {E.p_GB, E.R_GB, skel.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-        }
-        vtk->writeFrame(t, vtk_ellipsoids);
-      }
+      if (vtk && schedule.isVtkStep(n)) vtk->write(t, skel);
       if (!std::isfinite(skel.linearMomentum().squaredNorm()) || !std::isfinite(F_d)) {
         status = "failed: non-finite state at t = " + fixed(t, 7) + " s";
         break;
       }
       if (n == n_steps) break;
       totals.accumulate(ev, dt);
-      for (std::size_t k = 0; k < joints.size(); ++k) {
-        const std::vector<double> qd = skel.jointRates(static_cast<int>(k));
-        for (const double w : qd) joint_damping_J -= rigid::jointDampingTorque(joints[k], curves, w) * w * dt;
-      }
+      addJointDampingWork(skel, dt, joint_damping_J);
       v_prev = v_p;
       skel.step(dt);
       progress.update(skel.time());
-      if ((n + 1) % summary_every == 0) writeSummary("running", skel.time(), n + 1);
+      if ((n + 1) % schedule.summary_every == 0) writeSummary("running", skel.time(), n + 1);
     }
   } catch (const InputError&) {
     throw;
@@ -555,18 +523,18 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
     const analysis::Peak p = analysis::peakMax(s);
     responses[s.name] = {{"peak", p.value}, {"time_s", p.time}, {"unit", unit}};
   };
-  addPeak(force_t, "N");
-  addPeak(ma_t, "N");
-  addPeak(defl_t, "m");
-  addPeak(disp_t, "m");
-  addPeak(t1_t, "m");
+  addPeak(traces.force, "N");
+  addPeak(traces.ma, "N");
+  addPeak(traces.deflection, "m");
+  addPeak(traces.displacement, "m");
+  addPeak(traces.t1, "m");
   responses["impulse"] = {{"peak", impulse}, {"time_s", skel.time()}, {"unit", "N*s"}};
   {
-    analysis::Series c = analysis::compression(defl_t, depth0);
+    analysis::Series c = analysis::compression(traces.deflection, depth0);
     c.name = "compression";
     addPeak(c, "1");
     try {
-      analysis::Series vc = analysis::viscousCriterion(defl_t, depth0);
+      analysis::Series vc = analysis::viscousCriterion(traces.deflection, depth0);
       vc.name = "vc";
       addPeak(vc, "m/s");
     } catch (const std::exception& e) {

@@ -6,6 +6,7 @@ add_library(costa_case_harness STATIC
   table.cpp
   skeleton_contact.cpp
   vtk_frames.cpp
+  rigid_loop.cpp
   hybrid_case.cpp
   body_keys.cpp
   contact_curves.cpp

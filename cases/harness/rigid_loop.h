@@ -1,0 +1,69 @@
+// costa/cases/harness/rigid_loop.h — the pieces the rigid-body case time loops share (pendulum and
+// ballistic on the GEBOD skeleton: symplectic Euler, contact forces held over the step): the step
+// schedule, per-obstacle contact counts, the joint dampers' work, the ellipsoid animation and the
+// impactor traces the responses are computed from. Each case keeps its own loop body (what it
+// drives, what it writes); these are the parts that were the same line for line.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cases/harness/vtk_frames.h"
+#include "rigid/contact/contact_model.h"
+#include "rigid/skeleton.h"
+#include "src/analysis/signal.h"
+
+namespace costa::cases {
+
+/// Step counts of a fixed-step run of `steps` = ceil(end/dt) steps (n = 0 … steps).
+struct StepSchedule {
+  long steps = 0;
+  long output_every = 1;   ///< history rows every this many steps (and at the last step)
+  long summary_every = 1;  ///< summary.json "running" rewrites
+  long vtk_every = 0;      ///< animation frames; 0 = no animation
+
+  /// Intervals in seconds [s]; `vtk_interval_s` ≤ 0 = no animation. Each interval rounds to a
+  /// whole number of steps, at least one.
+  static StepSchedule make(double dt_s, double end_time_s, double output_interval_s, double summary_interval_s,
+                           double vtk_interval_s);
+  bool isOutputStep(long n) const { return n % output_every == 0 || n == steps; }
+  bool isVtkStep(long n) const { return vtk_every > 0 && (n % vtk_every == 0 || n == steps); }
+};
+
+/// The contacts of one obstacle in an evaluation: how many, and the deepest penetration [m].
+struct ObstacleContacts {
+  int count = 0;
+  double deepest_m = 0.0;
+};
+ObstacleContacts obstacleContacts(const rigid::contact::ContactEvaluation& ev, int obstacle);
+
+/// Adds the work the joint dampers dissipate over one step held at the current rates to
+/// `work_J` [J]: W += −Σ_joints Σ_dofs τ_d(q̇)·q̇·dt (τ_d opposes q̇, so each term is ≥ 0).
+void addJointDampingWork(const rigid::Skeleton& skel, double dt_s, double& work_J);
+
+/// ParaView animation of the skeleton's ellipsoids (VtkFrames): obstacles.vtp once at
+/// construction, one frame per write().
+class EllipsoidAnimation {
+public:
+  EllipsoidAnimation(const std::string& out_dir, const rigid::contact::ContactModel& model, int segment_count);
+  void write(double time_s, const rigid::Skeleton& skel);
+
+private:
+  VtkFrames frames_;
+  std::vector<rigid::contact::EllipsoidPose> poses_;  // reused every frame
+};
+
+/// The impactor traces kept at every history row: force on the body along d [N], the impactor's
+/// mass × deceleration [N], chest deflection [m], the impactor's displacement [m] and the
+/// impactor–T1 deflection [m]. `who` names the impactor in the series names ("impactor",
+/// "projectile"): impact_force, deflection, <who>_force_ma, <who>_displacement,
+/// <who>_T1_deflection.
+struct ImpactTraces {
+  explicit ImpactTraces(const std::string& who);
+  void push(double t_s, double force_N, double force_ma_N, double deflection_m, double displacement_m,
+            double t1_deflection_m);
+  analysis::Series force, ma, deflection, displacement, t1;
+};
+
+}  // namespace costa::cases
