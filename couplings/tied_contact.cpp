@@ -105,19 +105,7 @@ Mat3 localFrame(const SegmentProjection& p) {
 }  // namespace
 
 std::vector<SurfaceSegment> masterSegments(const fe::Mesh& mesh, int part) {
-  std::vector<SurfaceSegment> segs = surfaceSegments(mesh, part);
-  for (std::size_t b = 0; b < mesh.blocks.size(); ++b) {
-    const fe::ElementBlock& blk = mesh.blocks[b];
-    if (blk.part != part || blk.type != fe::ElementType::kShell4) continue;
-    for (int e = 0; e < blk.size(); ++e) {
-      SurfaceSegment s;
-      for (int j = 0; j < 4; ++j) s.nodes[j] = blk.conn[static_cast<std::size_t>(4 * e + j)];
-      s.block = static_cast<int>(b);
-      s.element = e;
-      segs.push_back(s);
-    }
-  }
-  return segs;
+  return contactSegments(mesh, part);  // the surface contact's masters: hex boundary quads, then shells
 }
 
 std::array<Vec3, 4> TiedInterface::segmentX(const std::vector<double>& x, int seg) const {

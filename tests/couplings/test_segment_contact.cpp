@@ -26,88 +26,18 @@ Vec3 nodeF(const fe::State& s, int i) { return Vec3(s.fExt[3 * i], s.fExt[3 * i 
 
 const double kG = 1 / std::sqrt(3.0);  // 2×2 Gauss abscissa
 
-// ---- The contact patch test (Taylor & Papadopoulos, Int. J. Numer. Meth. Engng 29 (1991)
-// 1435–1457; Zavarise & De Lorenzis, Int. J. Numer. Meth. Engng 79 (2009) 379–416): two elastic blocks (ν = 0,
-// lateral dofs fixed, so the exact solution is the uniform σ_zz = −p), NON-matching meshes
-// in the contact plane, the slave (upper) block's top loaded by a uniform pressure p, the master
-// block's bottom fixed. In equilibrium (dynamic relaxation: every velocity × (1 − 0.05) per
-// step) the transmitted contact pressure at each master node b, p_b = −f_b,z / ∫N_b dA, should
-// be p everywhere. Spread = (max − min)/p over the master's contact-face nodes.
-struct Patch {
-  double spread = 0, total_ratio = 0;
-  int active = 0;
-};
+// ---- The contact patch test: hex master block under a hex slave block, non-matching meshes
+// (test::runContactPatch, coupling_test_util.h).
+using Patch = test::PatchResult;
 
 Patch runPatch(int n_master, int n_slave, SlavePoints mode, int order, bool symmetric) {
-  rigid::Skeleton sk = test::oneBody("dummy_patch", 1.0, Vec3(1e-3, 1e-3, 1e-3), Vec3(0, 0, 5));
-  const double L = 0.1, H = 0.05, p = 1000, E = 1e6;
-  fe::MeshBuilder b;
-  const int A = b.addPart(elasticPart(b, "master", 1000, E, 0));
-  const int B = b.addPart(elasticPart(b, "slave", 1000, E, 0));
-  const fe::StructuredBlock ga = fe::addBoxMesh(b, A, fe::ElementType::kHex8OnePoint, {0, 0, 0}, {L, L, H}, n_master, n_master, 2);
-  const fe::StructuredBlock gb = fe::addBoxMesh(b, B, fe::ElementType::kHex8OnePoint, {0, 0, H}, {L, L, H}, n_slave, n_slave, 2);
-  const fe::Mesh mesh = b.build();
-  fe::LoadCase lc;
-  for (int i = 0; i < mesh.nodeCount(); ++i) {
-    lc.fixed.push_back({i, 0});
-    lc.fixed.push_back({i, 1});
-  }
-  for (int j = 0; j <= n_master; ++j)
-    for (int i = 0; i <= n_master; ++i) lc.fixed.push_back({ga.at(i, j, 0), 2});
-  const LoadCurve ramp({0, 0.05}, {0, 1}, LoadCurve::Extrapolation::kConstant, "ramp");
-  const double hs = L / n_slave;
-  for (int j = 0; j <= n_slave; ++j)
-    for (int i = 0; i <= n_slave; ++i) {
-      const double area = hs * hs * ((i == 0 || i == n_slave) ? 0.5 : 1) * ((j == 0 || j == n_slave) ? 0.5 : 1);
-      lc.loads.push_back({gb.at(i, j, 2), 2, ramp, -p * area});
-    }
-  fe::ExplicitSolver solver(mesh, lc);
-  CoupledSimulation sim(solver, sk, solver.initialState(), {}, {});
-  SurfaceContactSpec c;
-  c.name = "patch";
-  c.slave_part = B;
-  c.master_part = A;
-  c.symmetric = symmetric;
-  c.slave_points = mode;
-  c.face_gauss_order = order;
-  c.track_initial_penetration = false;
-  sim.addSurfaceContact(c);
-  double dt0 = 0;
-  while (sim.time() < 0.4) {
-    sim.step();
-    if (dt0 == 0) dt0 = sim.feState().dt;  // the contact's dt₀ (its first step)
-    for (double& v : sim.updFeState().v) v *= 0.95;
-  }
-  // The contact forces of the relaxed state: a fresh pass (no damping or friction: positions only).
-  fe::State s = sim.feState();
-  std::fill(s.fExt.begin(), s.fExt.end(), 0.0);
-  Patch r;
-  double depth = 0;
-  const auto segsA = surfaceSegments(mesh, A), segsB = surfaceSegments(mesh, B);
-  if (mode == SlavePoints::kFaceGauss) {
-    FaceToSegmentPass pass(mesh, segsB, segsA, c);
-    pass.apply(s, allLive(mesh), dt0, dt0, &r.active, &depth);
-    if (symmetric) FaceToSegmentPass(mesh, segsA, segsB, c).apply(s, allLive(mesh), dt0, dt0, &r.active, &depth);
-  } else {
-    NodeToSegmentPass pass(mesh, surfaceNodes(mesh, B), segsA, c);
-    pass.apply(s, allLive(mesh), dt0, dt0, &r.active, &depth);
-    if (symmetric)
-      NodeToSegmentPass(mesh, surfaceNodes(mesh, A), segsB, c).apply(s, allLive(mesh), dt0, dt0, &r.active, &depth);
-  }
-  const double hm = L / n_master;
-  double lo = 1e300, hi = -1e300, total = 0;
-  for (int j = 0; j <= n_master; ++j)
-    for (int i = 0; i <= n_master; ++i) {
-      const double area = hm * hm * ((i == 0 || i == n_master) ? 0.5 : 1) * ((j == 0 || j == n_master) ? 0.5 : 1);
-      const double fz = -s.fExt[3 * ga.at(i, j, 2) + 2];
-      total += fz;
-      if (std::getenv("COSTA_TEST_VERBOSE")) std::printf("%8.4f%s", fz / area / p, i == n_master ? "\n" : " ");
-      lo = std::min(lo, fz / area);
-      hi = std::max(hi, fz / area);
-    }
-  r.spread = (hi - lo) / p;
-  r.total_ratio = total / (p * L * L);
-  return r;
+  test::PatchSetup w;
+  w.n_master = n_master;
+  w.n_slave = n_slave;
+  w.mode = mode;
+  w.order = order;
+  w.symmetric = symmetric;
+  return test::runContactPatch(w);
 }
 
 // Measured (this test's output, 2026-12-13): master 3×3 faces under a 4×4 slave (slave finer):

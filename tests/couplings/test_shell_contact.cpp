@@ -24,144 +24,25 @@ const std::vector<std::uint8_t>& allLive(const fe::Mesh& mesh) {
   return live;
 }
 
-/// A flat shell plate of n×n Belytschko–Tsay shells (part "plate", linear elastic ρ [kg/m³],
-/// E [Pa], ν = 0.3, thickness t [m]) on [x0, x0 + L] × [y0, y0 + L] at height z; `flip` reverses
-/// the node order (normal −z instead of +z). Returns the part index; node (i, j) is
-/// first + j (n + 1) + i.
-struct Plate {
-  int part = -1, first = 0, n = 0;
-  int node(int i, int j) const { return first + j * (n + 1) + i; }
-};
+using Plate = test::ShellPlate;
 Plate addShellPlate(fe::MeshBuilder& b, double x0, double y0, double L, double z, int n, double t, double rho,
                     double E, bool flip = false) {
-  fe::ShellSection sec;
-  sec.name = "plate";
-  sec.thickness = t;
-  fe::Part p = test_mesh::part("plate", b.addMaterial("plate_mat", test_mesh::linearElastic(rho, E, 0.3)),
-                               fe::ElementType::kShell4);
-  p.section = b.addShellSection(sec);
-  Plate pl;
-  pl.part = b.addPart(p);
-  pl.n = n;
-  const double h = L / n;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const int id = b.addNode(x0 + i * h, y0 + j * h, z);
-      if (i == 0 && j == 0) pl.first = id;
-    }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      std::vector<int> c{pl.node(i, j), pl.node(i + 1, j), pl.node(i + 1, j + 1), pl.node(i, j + 1)};
-      if (flip) std::swap(c[1], c[3]);
-      b.addElement(pl.part, c);
-    }
-  return pl;
+  return test::addShellPlate(b, "plate", x0, y0, L, z, n, t, rho, E, flip);
 }
 
-// ---- The contact patch test (as SegmentContact.PatchTestNonMatchingMeshes, whose hex-master
-// numbers are the reference): an elastic slave block (ν = 0, lateral dofs fixed: the exact
-// solution is the uniform σ_zz = −p) on a master whose contact surface is the plane z = H:
-// either the hex block [0, L]² × [0, H] (bottom fixed) or a shell plate of thickness t whose
-// mid-surface is at z = H − t/2 (all its nodes fixed), non-matching meshes in the contact plane.
-// Relaxed (every velocity × 0.95 per step), the transmitted pressure at master node b is
-// p_b = −f_b,z / ∫N_b dA; spread = (max − min)/p.
-struct Patch {
-  double spread = 0, total_ratio = 0;
-  int active = 0;
-  double depth = 0;        ///< deepest slave point beyond the contact surface, relaxed [m]
-  std::vector<double> pb;  ///< p_b / p per master node (row-major)
-};
-
+// ---- The contact patch test (test::runContactPatch, coupling_test_util.h; its hex-master numbers
+// in SegmentContact.PatchTestNonMatchingMeshes are the reference): the slave block on a shell
+// plate of thickness t = 2 mm whose mid-surface is at H − t/2 (contact surface at z = H, where
+// the hex master's face is), all its nodes fixed.
+using Patch = test::PatchResult;
 Patch runPatch(bool shell, int n_master, int n_slave, SlavePoints mode, int order) {
-  rigid::Skeleton sk = test::oneBody("dummy_shell_patch", 1.0, Vec3(1e-3, 1e-3, 1e-3), Vec3(0, 0, 5));
-  const double L = 0.1, H = 0.05, p = 1000, E = 1e6, t = 0.002;
-  fe::MeshBuilder b;
-  int A = -1;
-  Plate plate;
-  fe::StructuredBlock ga;
-  if (shell) {
-    plate = addShellPlate(b, 0, 0, L, H - 0.5 * t, n_master, t, 1000, E);
-    A = plate.part;
-  } else {
-    A = b.addPart(elasticPart(b, "master", 1000, E, 0));
-    ga = fe::addBoxMesh(b, A, fe::ElementType::kHex8OnePoint, {0, 0, 0}, {L, L, H}, n_master, n_master, 2);
-  }
-  const int B = b.addPart(elasticPart(b, "slave", 1000, E, 0));
-  const fe::StructuredBlock gb = fe::addBoxMesh(b, B, fe::ElementType::kHex8OnePoint, {0, 0, H}, {L, L, H}, n_slave, n_slave, 2);
-  const fe::Mesh mesh = b.build();
-  const auto masterNode = [&](int i, int j) { return shell ? plate.node(i, j) : ga.at(i, j, 2); };
-  fe::LoadCase lc;
-  for (int i = 0; i < mesh.nodeCount(); ++i) {
-    lc.fixed.push_back({i, 0});
-    lc.fixed.push_back({i, 1});
-  }
-  for (int j = 0; j <= n_master; ++j)
-    for (int i = 0; i <= n_master; ++i) {
-      if (shell) {
-        lc.fixed.push_back({plate.node(i, j), -1});
-        lc.fixedRotations.push_back({plate.node(i, j), -1});
-      } else {
-        lc.fixed.push_back({ga.at(i, j, 0), 2});
-      }
-    }
-  const LoadCurve ramp({0, 0.05}, {0, 1}, LoadCurve::Extrapolation::kConstant, "ramp");
-  const double hs = L / n_slave;
-  for (int j = 0; j <= n_slave; ++j)
-    for (int i = 0; i <= n_slave; ++i) {
-      const double area = hs * hs * ((i == 0 || i == n_slave) ? 0.5 : 1) * ((j == 0 || j == n_slave) ? 0.5 : 1);
-      lc.loads.push_back({gb.at(i, j, 2), 2, ramp, -p * area});
-    }
-  fe::ExplicitSolver solver(mesh, lc);
-  CoupledSimulation sim(solver, sk, solver.initialState(), {}, {});
-  SurfaceContactSpec c;
-  c.name = "shell_patch";
-  c.slave_part = B;
-  c.master_part = A;
-  c.slave_points = mode;
-  c.face_gauss_order = order;
-  c.track_initial_penetration = false;
-  sim.addSurfaceContact(c);
-  double dt0 = 0;
-  while (sim.time() < 0.4) {
-    sim.step();
-    if (dt0 == 0) dt0 = sim.feState().dt;
-    for (double& v : sim.updFeState().v) v *= 0.95;
-  }
-  // A fresh pass sees the initial state first (as the run's pass did: each slave's side of the
-  // shell is kept from there; the relaxed slave's points lie up to ~t/2 deep, some past the
-  // mid-surface, where a pass without a kept side would take them as on the far side), then the
-  // relaxed state: its forces are the ones the run's contact applies there.
-  fe::State s0 = solver.initialState();
-  fe::State s = sim.feState();
-  std::fill(s.fExt.begin(), s.fExt.end(), 0.0);
-  Patch r;
-  double depth = 0;
-  int ignored = 0;
-  const auto segsA = contactSegments(mesh, A);
-  if (mode == SlavePoints::kFaceGauss) {
-    FaceToSegmentPass pass(mesh, surfaceSegments(mesh, B), segsA, c);
-    pass.apply(s0, allLive(mesh), dt0, dt0, &ignored, &depth);
-    pass.apply(s, allLive(mesh), dt0, dt0, &r.active, &depth);
-  } else {
-    NodeToSegmentPass pass(mesh, surfaceNodes(mesh, B), segsA, c);
-    pass.apply(s0, allLive(mesh), dt0, dt0, &ignored, &depth);
-    pass.apply(s, allLive(mesh), dt0, dt0, &r.active, &depth);
-  }
-  r.depth = depth;
-  const double hm = L / n_master;
-  double lo = 1e300, hi = -1e300, total = 0;
-  for (int j = 0; j <= n_master; ++j)
-    for (int i = 0; i <= n_master; ++i) {
-      const double area = hm * hm * ((i == 0 || i == n_master) ? 0.5 : 1) * ((j == 0 || j == n_master) ? 0.5 : 1);
-      const double fz = -s.fExt[3 * masterNode(i, j) + 2];
-      total += fz;
-      r.pb.push_back(fz / area / p);
-      lo = std::min(lo, fz / area);
-      hi = std::max(hi, fz / area);
-    }
-  r.spread = (hi - lo) / p;
-  r.total_ratio = total / (p * L * L);
-  return r;
+  test::PatchSetup w;
+  w.n_master = n_master;
+  w.n_slave = n_slave;
+  w.mode = mode;
+  w.order = order;
+  w.shell_master = shell;
+  return test::runContactPatch(w);
 }
 
 // Bounds: those of SegmentContact.PatchTestNonMatchingMeshes for the hex master (the node-to-
@@ -232,10 +113,8 @@ Bounce runBounce(double t, double z0, double vz0, double zeta, bool flip) {
   const double dt = 1e-5;
   s.dt = dt;
   for (int i = 0; i < mesh.nodeCount(); ++i) s.v[3 * i + 2] = i == node ? vz0 : 0.0;
-  SurfaceContactSpec spec;
-  spec.name = "bounce";
+  SurfaceContactSpec spec = test::surfaceSpec("bounce", B, plate.part, SlavePoints::kNodes, 2, false);
   spec.damping_ratio = zeta;
-  spec.track_initial_penetration = false;
   NodeToSegmentPass pass(mesh, {node}, contactSegments(mesh, plate.part), spec);
   const double m = mesh.mass[node];
   Bounce r;
@@ -368,10 +247,7 @@ TEST(ShellContact, SameForceAsAHexMasterOfTheSameSurface) {
       s.dt = dt0;
       const int bottom[4] = {gs.at(0, 0, 0), gs.at(1, 0, 0), gs.at(1, 1, 0), gs.at(0, 1, 0)};
       for (int k = 0; k < 4; ++k) s.x[3 * bottom[k] + 2] = -d[k];
-      SurfaceContactSpec spec;
-      spec.name = "same";
-      spec.slave_points = mode;
-      spec.track_initial_penetration = false;
+      const SurfaceContactSpec spec = test::surfaceSpec("same", B, A, mode, 2, false);
       int active = 0;
       double depth = 0;
       const std::vector<SurfaceSegment> segs = contactSegments(mesh, A);
@@ -411,10 +287,7 @@ TEST(ShellContact, CoupledSimulationTakesShellMastersOneWay) {
   const fe::Mesh mesh = b.build();
   fe::ExplicitSolver solver(mesh, {});
   CoupledSimulation sim(solver, sk, solver.initialState(), {}, {});
-  SurfaceContactSpec c;
-  c.name = "block_on_shell";
-  c.slave_part = B;
-  c.master_part = plate.part;
+  SurfaceContactSpec c = test::surfaceSpec("block_on_shell", B, plate.part);
   c.symmetric = true;
   try {
     sim.addSurfaceContact(c);
