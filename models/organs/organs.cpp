@@ -1725,10 +1725,9 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
   for (const std::string organ : {"left_lung", "right_lung", "heart"})
     out.contacts.push_back({organ + "_vs_thoracic_wall", out.part[organ], "thoracic_wall", -1});
   for (const std::string lung : {"left_lung", "right_lung"})
-    for (const std::string other : {"heart", "aorta_blood", "svc_blood", "diaphragm"}) {
-      // Fluid vessels: no hex faces for the surface contact's master (couplings/surface_contact
-      // takes hex faces only), so the lungs do not feel the vessels (POOR, README).
-      if (fluid_vessels && (other == "aorta_blood" || other == "svc_blood")) continue;
+    for (const std::string& other : {std::string("heart"), aorta_body, svc_body, std::string("diaphragm")}) {
+      // Fluid vessels: the vessel wall shells are the masters (two-sided, the contact surface
+      // half the wall thickness off the mid-surface: couplings/surface_contact.h SHELL MASTERS).
       out.contacts.push_back({lung + "_vs_" + other, out.part[lung], other, out.part[other]});
     }
   out.contacts.push_back({"heart_vs_diaphragm", p_heart, "diaphragm", p_dia});
