@@ -45,30 +45,6 @@ std::string fixed(double x, int digits) {
   return buf;
 }
 
-// Contact-curve region of each GEBOD segment (as the sled and pendulum, README "Sled case").
-std::string regionOf(const std::string& segment) {
-  if (segment == "upper_torso") return "thorax";
-  if (segment == "middle_torso") return "abdomen";
-  if (segment == "lower_torso") return "pelvis";
-  if (segment == "head" || segment == "neck") return "head";
-  if (segment.find("arm") != std::string::npos) return "arm";
-  return "leg";
-}
-
-double extentAlong(const rigid::Skeleton& s, int i, const Vec3& d) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  return d.dot(rc::supportPoint(e, d));
-}
-
-double overlap(const rigid::Skeleton& s, int i, const rc::ObstacleShape& shape, const Mat33& R, const Vec3& p) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  const rc::ContactGeometry g =
-      rc::contactEllipsoidCylinder(e, rc::CylinderPose{p, R, shape.radius_m, shape.half_length_m});
-  return g.touching ? g.depth_m : 0.0;
-}
-
 Json thesisResultsJson(const std::string& thesis_file, const std::string& condition) {
   Json thesis = Json::array();
   const auto t = readCaseTable(thesis_file);
@@ -235,30 +211,10 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
   R_p.col(0) = Vec3::UnitZ().cross(d);
   const double h = shape.half_length_m;
   auto centreAt = [&](double s) { return Vec3(p_T - d * (s + h)); };  // face centre at p_T − s·d
-  auto maxOverlap = [&](double s, int* which) {
-    double best = 0.0;
-    for (int i = 0; i < n_body; ++i) {
-      const double o = overlap(skel, i, shape, R_p, centreAt(s));
-      if (o > best) {
-        best = o;
-        if (which) *which = i;
-      }
-    }
-    return best;
-  };
-  double s_lo = -0.05, s_hi = 2.0;
-  if (!(maxOverlap(s_lo, nullptr) > 0))
-    throw InputError(conditions_file + ": condition " + cond.name + ": the aim line through " + cond.target_segment +
-                     " misses the body (check target_segment/target_dz_mm)");
-  if (maxOverlap(s_hi, nullptr) > 0)
-    throw InputError(conditions_file + ": condition " + cond.name + ": the body reaches 2 m out along the aim line");
-  for (int it = 0; it < 60; ++it) {  // bisect for the first touch
-    const double mid = 0.5 * (s_lo + s_hi);
-    (maxOverlap(mid, nullptr) > 0 ? s_lo : s_hi) = mid;
-  }
-  int first_segment = -1;
-  maxOverlap(s_lo, &first_segment);
-  const double s0 = s_hi + spec.gap_m;
+  const AimTouch touch = firstTouchAlongAim(skel, n_body, shape, R_p, p_T, d, h,
+                                              conditions_file + ": condition " + cond.name, cond.target_segment);
+  const int first_segment = touch.segment;
+  const double s0 = touch.distance_m + spec.gap_m;
   skel.setFreeBodyPose(k_proj, rigid::Pose{R_p, centreAt(s0)});
   skel.setFreeBodyVelocity(k_proj, rigid::Velocity{Vec3::Zero(), speed * d});
 
@@ -285,18 +241,10 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
   std::map<std::string, int> law_of;
   for (int i = 0; i < n_body; ++i) {
     const std::string& seg = skel.segments()[static_cast<std::size_t>(i)].name;
-    const std::string region = seg == cond.target_segment ? cond.region : regionOf(seg);
+    const std::string region = seg == cond.target_segment ? cond.region : gebodContactRegion(seg);
     if (!law_of.count(region)) {
-      const RegionLaw& r = regions.at(region);
-      rc::ContactLaw law;
-      law.force_N_vs_penetration_m = r.curve;
-      law.damping_Ns_per_m = r.damping_Ns_per_m;
-      law.damping_ramp_m = r.damping_ramp_m;
-      law.mu_static = law.mu_dynamic = spec.projectile_friction;
-      law.stribeck_velocity_m_per_s = 0.1;
-      law.regularisation_velocity_m_per_s = 0.01;
       law_of[region] = static_cast<int>(model.laws.size());
-      model.laws.push_back(law);
+      model.laws.push_back(regionContactLaw(regions.at(region), spec.projectile_friction));
     }
     model.pair_law[{i, j_p}] = law_of[region];
   }
@@ -306,22 +254,14 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
   std::vector<rc::BodyState> bodies(static_cast<std::size_t>(skel.segmentCount()));
   const double m_p = cond.mass_kg;
   auto evaluateContact = [&]() {
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const rigid::Pose X = skel.pose(static_cast<int>(i));
-      const rigid::Velocity V = skel.velocity(static_cast<int>(i));
-      bodies[i] = {X.R_GB, X.p_GB, V.w_GB, V.v_GB};
-    }
+    fillBodyStates(skel, bodies);
     const auto& bp = bodies[static_cast<std::size_t>(k_proj)];
     contact.setObstacleState(j_p, bp.R_GB, bp.p_GB, bp.w_GB, bp.v_GB);
     contact.evaluate(skel.time(), bodies, ev);
   };
 
   // ---- 5. reference quantities --------------------------------------------------------------
-  auto bodyMomentum = [&]() {
-    Vec3 p = Vec3::Zero();
-    for (int i = 0; i < n_body; ++i) p += skel.segments()[static_cast<std::size_t>(i)].mass_kg * skel.comVelocity(i);
-    return p;
-  };
+  auto bodyMomentum = [&]() { return bodyLinearMomentum(skel, n_body); };
   const double body_mass = skel.totalMass() - m_p;
   const int k_neck = skel.segmentIndex("neck");  // its origin: the lower-neck joint, the T1 proxy
   auto faceCentre = [&]() {

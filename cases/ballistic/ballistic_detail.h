@@ -20,13 +20,8 @@ namespace costa::cases::ballistic_detail {
 std::string sledCurvesPath();
 /// x with `digits` decimals.
 std::string fixed(double x, int digits);
-/// Contact-curve region of a GEBOD segment name (thorax, abdomen, pelvis, head, arm, leg).
-std::string regionOf(const std::string& segment);
-
-// RegionLaw, readContactCurves, regionContactLaw: cases/harness/contact_curves.h.
-/// Depth of ellipsoid `i` of `s` into a cylinder `shape` at pose (R, p) (0 when apart) [m].
-double overlap(const rigid::Skeleton& s, int i, const rigid::contact::ObstacleShape& shape, const rigid::Mat33& R,
-               const rigid::Vec3& p);
+// RegionLaw, readContactCurves, regionContactLaw, gebodContactRegion: cases/harness/contact_curves.h;
+// extentAlong, shapeOverlap, firstTouchAlongAim: cases/harness/rigid_loop.h.
 /// The thesis results rows of `condition` (and of `all`) of thesis_results.csv, for summary.json.
 Json thesisResultsJson(const std::string& thesis_file, const std::string& condition);
 

@@ -74,7 +74,7 @@ std::string regionOfLink(const std::string& link) {
   if (seg == "thorax") return "thorax";
   if (seg == "abdomen") return "abdomen";
   if (seg == "pelvis") return "pelvis";
-  return regionOf(seg);
+  return gebodContactRegion(seg);
 }
 
 }  // namespace

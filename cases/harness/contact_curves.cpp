@@ -29,6 +29,15 @@ std::map<std::string, RegionLaw> readContactCurves(const std::string& path, doub
   return out;
 }
 
+std::string gebodContactRegion(const std::string& segment) {
+  if (segment == "upper_torso") return "thorax";
+  if (segment == "middle_torso") return "abdomen";
+  if (segment == "lower_torso") return "pelvis";
+  if (segment == "head" || segment == "neck") return "head";
+  if (segment.find("arm") != std::string::npos) return "arm";
+  return "leg";
+}
+
 rigid::contact::ContactLaw regionContactLaw(const RegionLaw& r, double mu) {
   rigid::contact::ContactLaw law;
   law.force_N_vs_penetration_m = r.curve;

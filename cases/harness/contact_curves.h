@@ -25,6 +25,10 @@ struct RegionLaw {
 /// file (and line) for a bad row or a missing region (thorax, abdomen, pelvis, head, arm, leg).
 std::map<std::string, RegionLaw> readContactCurves(const std::string& path, double k_scale, double c_scale);
 
+/// Contact-curve region of a GEBOD segment name: upper/middle/lower_torso → thorax/abdomen/
+/// pelvis, head and neck → head, *arm* → arm, every other segment (legs, feet) → leg.
+std::string gebodContactRegion(const std::string& segment);
+
 /// The rigid/contact law of a region with Coulomb friction μ_s = μ_d = mu (Stribeck velocity
 /// 0.1 m/s, regularisation 0.01 m/s, as every case uses).
 rigid::contact::ContactLaw regionContactLaw(const RegionLaw& region, double mu);

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rigid/contact/geometry.h"
+#include "src/core/error.h"
+
 namespace costa::cases {
 
 namespace {
@@ -11,6 +14,74 @@ long everySteps(double interval_s, double dt_s) {
   return std::max(1L, static_cast<long>(std::llround(interval_s / dt_s)));
 }
 }  // namespace
+
+namespace rc = rigid::contact;
+
+namespace {
+rc::EllipsoidPose ellipsoidOf(const rigid::Skeleton& skel, int i) {
+  const rigid::Pose E = skel.ellipsoidPose(i);
+  return {E.p_GB, E.R_GB, skel.segments()[static_cast<std::size_t>(i)].semi_axes_m};
+}
+}  // namespace
+
+double extentAlong(const rigid::Skeleton& skel, int i, const rigid::Vec3& d) {
+  return d.dot(rc::supportPoint(ellipsoidOf(skel, i), d));
+}
+
+double shapeOverlap(const rigid::Skeleton& skel, int i, const rc::ObstacleShape& shape, const rigid::Mat33& R,
+                    const rigid::Vec3& p) {
+  const rc::EllipsoidPose e = ellipsoidOf(skel, i);
+  rc::ContactGeometry g;
+  if (shape.kind == rc::ObstacleShape::Kind::kCylinder)
+    g = rc::contactEllipsoidCylinder(e, rc::CylinderPose{p, R, shape.radius_m, shape.half_length_m});
+  else
+    g = rc::contactEllipsoidBox(e, rc::BoxPose{p, R, shape.half_extents_m});
+  return g.touching ? g.depth_m : 0.0;
+}
+
+AimTouch firstTouchAlongAim(const rigid::Skeleton& skel, int n_body, const rc::ObstacleShape& shape,
+                              const rigid::Mat33& R, const rigid::Vec3& p_T, const rigid::Vec3& d, double half_depth_m,
+                              const std::string& context, const std::string& target_segment) {
+  auto centreAt = [&](double s) { return rigid::Vec3(p_T - d * (s + half_depth_m)); };
+  auto maxOverlap = [&](double s, int* which) {
+    double best = 0.0;
+    for (int i = 0; i < n_body; ++i) {
+      const double o = shapeOverlap(skel, i, shape, R, centreAt(s));
+      if (o > best) {
+        best = o;
+        if (which) *which = i;
+      }
+    }
+    return best;
+  };
+  double s_lo = -0.05, s_hi = 2.0;
+  if (!(maxOverlap(s_lo, nullptr) > 0))
+    throw InputError(context + ": the aim line through " + target_segment +
+                     " misses the body (check target_segment/target_dz_mm)");
+  if (maxOverlap(s_hi, nullptr) > 0) throw InputError(context + ": the body reaches 2 m out along the aim line");
+  for (int it = 0; it < 60; ++it) {  // overlap(s) falls as s grows
+    const double mid = 0.5 * (s_lo + s_hi);
+    (maxOverlap(mid, nullptr) > 0 ? s_lo : s_hi) = mid;
+  }
+  AimTouch out;
+  maxOverlap(s_lo, &out.segment);
+  out.distance_m = s_hi;
+  return out;
+}
+
+void fillBodyStates(const rigid::Skeleton& skel, std::vector<rc::BodyState>& bodies) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const rigid::Pose X = skel.pose(static_cast<int>(i));
+    const rigid::Velocity V = skel.velocity(static_cast<int>(i));
+    bodies[i] = {X.R_GB, X.p_GB, V.w_GB, V.v_GB};
+  }
+}
+
+rigid::Vec3 bodyLinearMomentum(const rigid::Skeleton& skel, int n_body) {
+  rigid::Vec3 p = rigid::Vec3::Zero();
+  for (int i = 0; i < n_body; ++i) p += skel.segments()[static_cast<std::size_t>(i)].mass_kg * skel.comVelocity(i);
+  return p;
+}
 
 StepSchedule StepSchedule::make(double dt_s, double end_time_s, double output_interval_s, double summary_interval_s,
                                 double vtk_interval_s) {

@@ -16,6 +16,36 @@
 
 namespace costa::cases {
 
+/// Extent of segment i's ellipsoid along the unit direction d from the origin: max over the
+/// ellipsoid of d·x (its support point) [m].
+double extentAlong(const rigid::Skeleton& skel, int i, const rigid::Vec3& d);
+
+/// Depth of segment i's ellipsoid into an impactor `shape` (cylinder or box) at pose (R, p);
+/// 0 when apart [m].
+double shapeOverlap(const rigid::Skeleton& skel, int i, const rigid::contact::ObstacleShape& shape,
+                    const rigid::Mat33& R, const rigid::Vec3& p);
+
+/// Where an impactor flying along d first touches the body: its face centre at p_T − s·d
+/// (its centre `half_depth_m` further back) with s = `distance_m`, found by bisection (60
+/// halvings of [−0.05, 2] m) on the largest overlap with segments 0 … n_body−1, and the
+/// segment it touches first.
+struct AimTouch {
+  double distance_m = 0.0;
+  int segment = -1;
+};
+/// InputError "<context>: the aim line through <target_segment> misses the body (…)" when the
+/// impactor overlaps nothing at s = −0.05 m, or "<context>: the body reaches 2 m out along the
+/// aim line" when it still overlaps at s = 2 m.
+AimTouch firstTouchAlongAim(const rigid::Skeleton& skel, int n_body, const rigid::contact::ObstacleShape& shape,
+                              const rigid::Mat33& R, const rigid::Vec3& p_T, const rigid::Vec3& d, double half_depth_m,
+                              const std::string& context, const std::string& target_segment);
+
+/// Fills `bodies` (one per skeleton body) with the skeleton's poses and velocities, G.
+void fillBodyStates(const rigid::Skeleton& skel, std::vector<rigid::contact::BodyState>& bodies);
+
+/// Linear momentum Σ mᵢ vᵢ of segments 0 … n_body−1 (the body without its free impactor) [kg·m/s], G.
+rigid::Vec3 bodyLinearMomentum(const rigid::Skeleton& skel, int n_body);
+
 /// Step counts of a fixed-step run of `steps` = ceil(end/dt) steps (n = 0 … steps).
 struct StepSchedule {
   long steps = 0;

@@ -71,17 +71,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-// Body region of each GEBOD segment, which selects its contact curve (the sled's
-// contact_curves.csv, README "Sled case").
-std::string regionOf(const std::string& segment) {
-  if (segment == "upper_torso") return "thorax";
-  if (segment == "middle_torso") return "abdomen";
-  if (segment == "lower_torso") return "pelvis";
-  if (segment == "head" || segment == "neck") return "head";
-  if (segment.find("arm") != std::string::npos) return "arm";
-  return "leg";
-}
-
 // Posture "A" or "A+B": A, then every joint that B moves (relative to the nominal "standing")
 // set to B's angles (exact when A and B move different joints, e.g. seated + arms).
 void applyPosture(rigid::Skeleton& s, const std::string& file, const std::string& posture) {
@@ -104,24 +93,6 @@ void applyPosture(rigid::Skeleton& s, const std::string& file, const std::string
     for (std::size_t i = 0; i < qb[j].size(); ++i) moved |= std::fabs(qb[j][i] - q0[j][i]) > 1e-12;
     if (moved) s.setJointAngles(j, qb[j]);
   }
-}
-
-double extentAlong(const rigid::Skeleton& s, int i, const Vec3& d) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  return d.dot(rc::supportPoint(e, d));
-}
-
-// Overlap of the impactor shape placed at (R, p) with segment i's ellipsoid [m].
-double overlap(const rigid::Skeleton& s, int i, const rc::ObstacleShape& shape, const Mat33& R, const Vec3& p) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  rc::ContactGeometry g;
-  if (shape.kind == rc::ObstacleShape::Kind::kCylinder)
-    g = rc::contactEllipsoidCylinder(e, rc::CylinderPose{p, R, shape.radius_m, shape.half_length_m});
-  else
-    g = rc::contactEllipsoidBox(e, rc::BoxPose{p, R, shape.half_extents_m});
-  return g.touching ? g.depth_m : 0.0;
 }
 
 Json phasesJson(const analysis::CorridorRating& r) {
@@ -655,7 +626,7 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
   const std::string curves_file = spec.contact_curves_file.empty() ? sledCurvesPath() : spec.contact_curves_file;
   const auto regions = readContactCurves(curves_file, spec.stiffness_scale, spec.damping_scale);
   hc.start([&](const std::string& link, int) {
-    return regionContactLaw(regions.at(regionOf(link)), spec.impactor_friction);
+    return regionContactLaw(regions.at(gebodContactRegion(link)), spec.impactor_friction);
   });
   const int k_imp = hc.obstacleBody(k_obs);
   const rigid::Skeleton& skel = hc.skeleton();
@@ -1176,32 +1147,12 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
   // Impactor frame: z_B = d (its face at +z_B), y_B = up, x_B = y_B × z_B (horizontal).
   const Mat33 R_imp = impactorRotation(d);
   const double h = halfDepth(shape);
-  // Face centre at p_T − s·d; overlap(s) falls as s grows: bisect for the first touch.
+  // Face centre at p_T − s·d: the first touch, then the gap.
   auto centreAt = [&](double s) { return Vec3(p_T - d * (s + h)); };
-  auto maxOverlap = [&](double s, int* which) {
-    double best = 0.0;
-    for (int i = 0; i < n_body; ++i) {
-      const double o = overlap(skel, i, shape, R_imp, centreAt(s));
-      if (o > best) {
-        best = o;
-        if (which) *which = i;
-      }
-    }
-    return best;
-  };
-  double s_lo = -0.05, s_hi = 2.0;
-  if (!(maxOverlap(s_lo, nullptr) > 0))
-    throw InputError(setups_file + ": setup " + setup.name + ": the aim line through " + setup.target_segment +
-                     " misses the body (check target_segment/target_dz_mm)");
-  if (maxOverlap(s_hi, nullptr) > 0)
-    throw InputError(setups_file + ": setup " + setup.name + ": the body reaches 2 m out along the aim line");
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (s_lo + s_hi);
-    (maxOverlap(mid, nullptr) > 0 ? s_lo : s_hi) = mid;
-  }
-  int first_segment = -1;
-  maxOverlap(s_lo, &first_segment);
-  const double s0 = s_hi + spec.gap_m;
+  const AimTouch touch = firstTouchAlongAim(skel, n_body, shape, R_imp, p_T, d, h,
+                                              setups_file + ": setup " + setup.name, setup.target_segment);
+  const int first_segment = touch.segment;
+  const double s0 = touch.distance_m + spec.gap_m;
   skel.setFreeBodyPose(k_imp, rigid::Pose{R_imp, centreAt(s0)});
   skel.setFreeBodyVelocity(k_imp, rigid::Velocity{Vec3::Zero(), speed * d});
 
@@ -1232,19 +1183,12 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
   std::map<std::pair<std::string, int>, int> law_of;
   for (std::size_t j = 0; j < model.obstacles.size(); ++j)
     for (int i = 0; i < n_body; ++i) {
-      const std::string region = regionOf(skel.segments()[static_cast<std::size_t>(i)].name);
+      const std::string region = gebodContactRegion(skel.segments()[static_cast<std::size_t>(i)].name);
       const auto key = std::make_pair(region, static_cast<int>(j));
       if (!law_of.count(key)) {
-        const RegionLaw& r = regions.at(region);
-        rc::ContactLaw law;
-        law.force_N_vs_penetration_m = r.curve;
-        law.damping_Ns_per_m = r.damping_Ns_per_m;
-        law.damping_ramp_m = r.damping_ramp_m;
-        law.mu_static = law.mu_dynamic = static_cast<int>(j) == j_imp ? spec.impactor_friction : spec.seat_friction;
-        law.stribeck_velocity_m_per_s = 0.1;
-        law.regularisation_velocity_m_per_s = 0.01;
         law_of[key] = static_cast<int>(model.laws.size());
-        model.laws.push_back(law);
+        model.laws.push_back(regionContactLaw(
+            regions.at(region), static_cast<int>(j) == j_imp ? spec.impactor_friction : spec.seat_friction));
       }
       model.pair_law[{i, static_cast<int>(j)}] = law_of[key];
     }
@@ -1259,22 +1203,14 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
   const Vec3 F_cable = -m_imp * g_G;
 
   auto evaluateContact = [&]() {
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const rigid::Pose X = skel.pose(static_cast<int>(i));
-      const rigid::Velocity V = skel.velocity(static_cast<int>(i));
-      bodies[i] = {X.R_GB, X.p_GB, V.w_GB, V.v_GB};
-    }
+    fillBodyStates(skel, bodies);
     const auto& bi = bodies[static_cast<std::size_t>(k_imp)];
     contact.setObstacleState(j_imp, bi.R_GB, bi.p_GB, bi.w_GB, bi.v_GB);
     contact.evaluate(skel.time(), bodies, ev);
   };
 
   // ---- 6. reference quantities --------------------------------------------------------------
-  auto bodyMomentum = [&]() {
-    Vec3 p = Vec3::Zero();
-    for (int i = 0; i < n_body; ++i) p += skel.segments()[static_cast<std::size_t>(i)].mass_kg * skel.comVelocity(i);
-    return p;
-  };
+  auto bodyMomentum = [&]() { return bodyLinearMomentum(skel, n_body); };
   const double body_mass = skel.totalMass() - m_imp;
   const int k_neck = skel.segmentIndex("neck");  // its origin: the lower-neck joint, the T1 proxy
   auto faceCentre = [&]() {
