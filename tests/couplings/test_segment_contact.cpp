@@ -108,11 +108,8 @@ TEST(SegmentContact, CoarseSlaveFaceSplitsItsLoadByShapeFunctions) {
       fe::State s = solver.initialState();
       s.dt = dt0;
       for (int k = 0; k < 4; ++k) s.x[3 * bottom[k] + 2] = -d[k];
-      SurfaceContactSpec spec;
-      spec.name = "split";
+      SurfaceContactSpec spec = test::surfaceSpec("split", B, A, mode, 2, false);
       spec.soft_scale = sofscl;
-      spec.slave_points = mode;
-      spec.track_initial_penetration = false;
       int active = 0;
       double depth = 0;
       Vec3 res;
@@ -173,11 +170,8 @@ TEST(SegmentContact, FineSlaveOnCoarseMasterFaceClosedForm) {
   fe::ExplicitSolver solver(mesh, {});
   fe::State s = solver.initialState();
   s.dt = dt0;
-  SurfaceContactSpec spec;
-  spec.name = "reverse";
+  SurfaceContactSpec spec = test::surfaceSpec("reverse", B, A, SlavePoints::kFaceGauss, 2, false);
   spec.soft_scale = sofscl;
-  spec.slave_points = SlavePoints::kFaceGauss;
-  spec.track_initial_penetration = false;
   FaceToSegmentPass pass(mesh, surfaceSegments(mesh, B), surfaceSegments(mesh, A), spec);
   EXPECT_EQ(pass.pointCount(), 4 * static_cast<int>(surfaceSegments(mesh, B).size()));
   int active = 0;
@@ -240,10 +234,7 @@ Sliding runSliding(double offset_m, double mu, double zeta) {
       s.v[3 * i + d] = v[d];
     }
   }
-  SurfaceContactSpec spec;
-  spec.name = "sliding";
-  spec.slave_points = SlavePoints::kFaceGauss;
-  spec.track_initial_penetration = false;
+  SurfaceContactSpec spec = test::surfaceSpec("sliding", B, A, SlavePoints::kFaceGauss, 2, false);
   spec.mu_static = spec.mu_dynamic = mu;
   spec.damping_ratio = zeta;
   FaceToSegmentPass pass(mesh, surfaceSegments(mesh, B), surfaceSegments(mesh, A), spec);
@@ -301,12 +292,8 @@ Drop runDrop(SlavePoints mode, bool symmetric, double dt_fraction, double soft_s
   if (dt_fraction < 1) so.dtMax = dt_fraction * 4e-4;
   fe::ExplicitSolver solver(mesh, lc, so);
   CoupledSimulation sim(solver, sk, solver.initialState(), {}, {});
-  SurfaceContactSpec c;
-  c.name = "drop";
-  c.slave_part = B;
-  c.master_part = A;
+  SurfaceContactSpec c = test::surfaceSpec("drop", B, A, mode);
   c.symmetric = symmetric;
-  c.slave_points = mode;
   c.soft_scale = soft_scale;
   sim.addSurfaceContact(c);
   const auto pz = [&](bool relative, double* scale) {  // relative: v_B − v_A (mean z velocities)
@@ -378,11 +365,8 @@ TEST(SegmentContact, CapKeepsLightMasterNodeStable) {
   fe::ExplicitSolver solver(mesh, {});
   fe::State s = solver.initialState();
   s.dt = dt0;
-  SurfaceContactSpec spec;
-  spec.name = "cap";
-  spec.slave_points = SlavePoints::kFaceGauss;
-  spec.face_gauss_order = 1;  // one point at the slave face's centre, (0.8h, 0.8h): master face (1,1)
-  spec.track_initial_penetration = false;
+  // order 1: one point at the slave face's centre, (0.8h, 0.8h): master face (1,1)
+  const SurfaceContactSpec spec = test::surfaceSpec("cap", B, A, SlavePoints::kFaceGauss, 1, false);
   FaceToSegmentPass pass(mesh, surfaceSegments(mesh, B), surfaceSegments(mesh, A), spec);
   int active = 0;
   double depth = 0, elastic = 0;

@@ -39,10 +39,7 @@ HeadOn runHeadOn(bool symmetric, double v0, double dt_fraction) {
   if (dt_fraction < 1) so.dtMax = dt_fraction * 0.9 * (L / n) / std::sqrt(1e6 * 0.7 / (1.3 * 0.4) / 1000);
   fe::ExplicitSolver solver(mesh, lc, so);
   CoupledSimulation sim(solver, sk, solver.initialState(), {}, {});
-  SurfaceContactSpec c;
-  c.name = "A-B";
-  c.slave_part = B;
-  c.master_part = A;
+  SurfaceContactSpec c = test::surfaceSpec("A-B", B, A);
   c.symmetric = symmetric;
   sim.addSurfaceContact(c);
   const auto momentum = [&](double* scale) {
@@ -247,11 +244,7 @@ PairRun runPair(double overlap, double v0, double end_s, double dt_fraction = 1.
   if (dt_fraction < 1) so.dtMax = dt_fraction * 0.9 * (L / n) / std::sqrt(1e6 * 0.7 / (1.3 * 0.4) / 1000);
   fe::ExplicitSolver solver(mesh, lc, so);
   CoupledSimulation sim(solver, sk, solver.initialState(), {}, {});
-  SurfaceContactSpec c;
-  c.name = "A-B";
-  c.slave_part = B;
-  c.master_part = A;
-  sim.addSurfaceContact(c);
+  sim.addSurfaceContact(test::surfaceSpec("A-B", B, A));
   const auto vB = [&]() {
     double p = 0, m = 0;
     for (int i = nA; i < mesh.nodeCount(); ++i) {
