@@ -165,6 +165,21 @@ double penetration(const Vec3& p, const SegmentProjection& pr, double h, const d
   return h - sigma * g;
 }
 
+/// A shell's rounded edge (header, SHELL MASTERS): a point whose projection lies outside the shell
+/// quad (pr from projectOnSegment) is measured from the closest point of the quad's boundary,
+/// x_c = x(clamp ξ, clamp η): r = |p − x_c|, δ = h − r, contact normal (p − x_c)/r; *edge gets the
+/// quad's quantities at x_c (its N for the master forces). Returns δ, or a negative value (r ≥ h,
+/// or r = 0: no direction) when the point is not inside the edge's radius-h cylinder.
+double edgePenetration(const std::array<Vec3, 4>& x, const Vec3& p, const SegmentProjection& pr, double h,
+                       Vec3* normal, SegmentProjection* edge) {
+  *edge = evaluateSegment(x, std::clamp(pr.xi, -1.0, 1.0), std::clamp(pr.eta, -1.0, 1.0));
+  const Vec3 d = p - edge->point;
+  const double r = d.norm();
+  if (!(r > 0) || r >= h) return -1.0;
+  *normal = d / r;
+  return h - r;
+}
+
 /// After a slave's candidate loop: keep σn of the chosen shell segment, or forget the side (no
 /// in-face shell candidate within the depth limit, or a hex face chosen).
 void keepSide(double* side, bool shell, const Vec3& n) {
@@ -244,15 +259,34 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
     Projection bestProj;
     Vec3 bestN = Vec3::Zero();  // contact normal: n (hex face) or σn (shell)
     double* side = &side_[3 * k];
+    int edgeBest = -1;  // the deepest rounded shell edge (used when no in-face candidate penetrates)
+    double edgeDepth = 0;
+    Projection edgeProj;
+    Vec3 edgeN = Vec3::Zero();
     for (int q = candStart_[k]; q < candStart_[k + 1]; ++q) {
       const SurfaceSegment& sg = segs_[cand_[q]];
       if (!s.blocks[sg.block].status.empty() && s.blocks[sg.block].status[sg.element] != 0) continue;
       const std::array<Vec3, 4> x{at(s.x, sg.nodes[0]), at(s.x, sg.nodes[1]), at(s.x, sg.nodes[2]),
                                   at(s.x, sg.nodes[3])};
       const Projection pr = project(x, p);
-      if (std::fabs(pr.xi) > 1 + 1e-6 || std::fabs(pr.eta) > 1 + 1e-6) continue;
+      const double h = halfT_[cand_[q]];
+      const bool inFace = std::fabs(pr.xi) <= 1 + 1e-6 && std::fabs(pr.eta) <= 1 + 1e-6;
+      if (!inFace && !(h > 0)) continue;
       Vec3 nc;
-      const double depth = penetration(p, pr, halfT_[cand_[q]], side, &nc);
+      double depth = 0;
+      if (inFace) {
+        depth = penetration(p, pr, h, side, &nc);
+      } else {  // a shell's rounded edge: only where the point is inside it
+        Projection edge;
+        depth = edgePenetration(x, p, pr, h, &nc, &edge);
+        if (depth > edgeDepth) {
+          edgeBest = cand_[q];
+          edgeDepth = depth;
+          edgeProj = edge;
+          edgeN = nc;
+        }
+        continue;
+      }
       if (depth > 0.5 * segMinEdge_[cand_[q]]) continue;
       // The nearest face decides (least |gap|): a node just outside the top face of an edge is
       // not "inside" the side face below that edge.
@@ -262,6 +296,12 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
         bestProj = pr;
         bestN = nc;
       }
+    }
+    if (edgeBest >= 0 && !(best >= 0 && bestDepth > 0)) {
+      best = edgeBest;
+      bestDepth = edgeDepth;
+      bestProj = edgeProj;
+      bestN = edgeN;
     }
     keepSide(side, best >= 0 && halfT_[best] > 0, bestN);
     // Initial penetration (track_initial_penetration): δ₀ at the first step; afterwards
@@ -538,13 +578,33 @@ Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
     SegmentProjection bestProj;
     Vec3 bestN = Vec3::Zero();
     double* side = &side_[3 * static_cast<std::size_t>(p)];
+    int edgeBest = -1;  // as NodeToSegmentPass
+    double edgeDepth = 0;
+    SegmentProjection edgeProj;
+    Vec3 edgeN = Vec3::Zero();
     for (int q = candStart_[p]; q < candStart_[p + 1]; ++q) {
       const SurfaceSegment& sg = segs_[cand_[q]];
       if (!s.blocks[sg.block].status.empty() && s.blocks[sg.block].status[sg.element] != 0) continue;
-      const SegmentProjection pr = projectOnSegment(faceX(s.x, sg), xp);
-      if (std::fabs(pr.xi) > 1 + 1e-6 || std::fabs(pr.eta) > 1 + 1e-6) continue;
+      const std::array<Vec3, 4> x = faceX(s.x, sg);
+      const SegmentProjection pr = projectOnSegment(x, xp);
+      const double h = halfT_[cand_[q]];
+      const bool inFace = std::fabs(pr.xi) <= 1 + 1e-6 && std::fabs(pr.eta) <= 1 + 1e-6;
+      if (!inFace && !(h > 0)) continue;
       Vec3 nc;
-      const double depth = penetration(xp, pr, halfT_[cand_[q]], side, &nc);
+      double depth = 0;
+      if (inFace) {
+        depth = penetration(xp, pr, h, side, &nc);
+      } else {  // a shell's rounded edge (as NodeToSegmentPass)
+        SegmentProjection edge;
+        depth = edgePenetration(x, xp, pr, h, &nc, &edge);
+        if (depth > edgeDepth) {
+          edgeBest = cand_[q];
+          edgeDepth = depth;
+          edgeProj = edge;
+          edgeN = nc;
+        }
+        continue;
+      }
       if (depth > 0.5 * segMinEdge_[cand_[q]]) continue;
       if (best < 0 || std::fabs(depth) < std::fabs(bestDepth)) {
         best = cand_[q];
@@ -552,6 +612,12 @@ Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
         bestProj = pr;
         bestN = nc;
       }
+    }
+    if (edgeBest >= 0 && !(best >= 0 && bestDepth > 0)) {
+      best = edgeBest;
+      bestDepth = edgeDepth;
+      bestProj = edgeProj;
+      bestN = edgeN;
     }
     keepSide(side, best >= 0 && halfT_[best] > 0, bestN);
     // Initial penetration per point (IGNORE = 1), as NodeToSegmentPass.

@@ -115,7 +115,15 @@
 // a free edge) takes σ = sign(g) (g = 0: +1). A slave pressed past the mid-surface therefore stays
 // on its side and is pushed back out, until its depth exceeds the limit (released, as a hex face
 // releases it). Depth limit: half the shell's shortest edge (segmentThickness is 0 for a shell:
-// no opposite face to be nearer to). A closed fluid-cavity tube (the great vessels with
+// no opposite face to be nearer to). ROUNDED EDGES: a slave whose projection lies outside a shell
+// quad is measured from the closest point x_c of the quad's boundary, r = |p − x_c|: inside the
+// radius-t/2 cylinder round the edge (r < t/2) it penetrates by t/2 − r along (p − x_c)/r (the
+// master forces by N at x_c), continuous with the in-face value at the quad's boundary. Without
+// it the t/2-offset surfaces of two shells meeting at a convex crease (a faceted tube, a cap)
+// leave a gap: a point crossing into the next shell's projection met up to t/2 of penetration
+// at once (in the viano-thorax run one lung point took 2.6 kN that way). The deepest such edge
+// is taken only when no in-face candidate penetrates (an interior edge of a flat plate lies
+// inside its neighbour's slab: the in-face depth governs there). A closed fluid-cavity tube (the great vessels with
 // organ_vessel_blood = fluid_cavity) is touched from outside: its outside is the side its
 // neighbours come from at t = 0, so the node order (inward or outward) does not matter.
 // Stiffness and damping are the hex master's: node-to-segment takes m̄_seg from the shell nodes'

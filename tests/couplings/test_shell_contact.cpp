@@ -276,6 +276,57 @@ TEST(ShellContact, SameForceAsAHexMasterOfTheSameSurface) {
   }
 }
 
+// Rounded shell edges: beside a plate's free edge (its projection outside the quad) a node at
+// distance r < t/2 from the edge penetrates by t/2 − r along (p − x_edge)/r, the same depth as
+// just inside the quad (continuous: no jump of the penetration when a node crosses from one
+// shell's projection into the next one's across a convex crease, where the t/2-offset surfaces
+// leave a gap; before the rounding a lung point entering the aorta wall's projection there met
+// up to t/2 at once: one point took 2.6 kN in the viano-thorax run). k = SOFSCL·m_s/dt₀² (heavy
+// plate nodes).
+TEST(ShellContact, RoundedShellEdgeIsContinuous) {
+  const double t = 0.002, dt0 = 1e-5, L = 0.04;
+  fe::MeshBuilder b;
+  const Plate plate = addShellPlate(b, 0, 0, L, 0, 2, t, 1e6, 1e6);
+  const int B = b.addPart(elasticPart(b, "slave", 1000, 1e6, 0.3));
+  const fe::StructuredBlock gb = fe::addBoxMesh(b, B, fe::ElementType::kHex8OnePoint, {0.05, 0.02, 0.01}, {0.01, 0.01, 0.01}, 1, 1, 1);
+  const fe::Mesh mesh = b.build();
+  const int node = gb.at(0, 0, 0);
+  fe::ExplicitSolver solver(mesh, {});
+  const SurfaceContactSpec spec = test::surfaceSpec("edge", B, plate.part, SlavePoints::kNodes, 2, false);
+  const double k = spec.soft_scale * mesh.mass[node] / (dt0 * dt0);
+  struct Probe {
+    double dx, dz;  // node at (L + dx, 0.025, dz)
+  };
+  double f_inside = 0, f_outside = 0;
+  for (const Probe pr : {Probe{0.4e-3, 0.3e-3}, Probe{-1e-7, 0.5e-3}, Probe{1e-7, 0.5e-3}, Probe{0.9e-3, 0.5e-3}}) {
+    fe::State s = solver.initialState();
+    s.dt = dt0;
+    s.x[3 * node] = L + pr.dx;
+    s.x[3 * node + 1] = 0.025;
+    s.x[3 * node + 2] = pr.dz;
+    NodeToSegmentPass pass(mesh, {node}, contactSegments(mesh, plate.part), spec);
+    int active = 0;
+    double depth = 0;
+    pass.apply(s, allLive(mesh), dt0, dt0, &active, &depth);
+    const Vec3 f(s.fExt[3 * node], s.fExt[3 * node + 1], s.fExt[3 * node + 2]);
+    const double r = pr.dx > 0 ? std::hypot(pr.dx, pr.dz) : pr.dz;
+    const double expect = std::max(0.0, 0.5 * t - r);
+    std::printf("node at edge + (%.3g, %.3g) mm: active %d, depth %.4g mm (t/2 - r = %.4g mm), F (%.4g, %.4g, %.4g) N\n",
+                pr.dx * 1e3, pr.dz * 1e3, active, depth * 1e3, expect * 1e3, f.x(), f.y(), f.z());
+    if (expect == 0) {
+      EXPECT_EQ(active, 0);
+      continue;
+    }
+    ASSERT_EQ(active, 1);
+    EXPECT_NEAR(depth, expect, 1e-9);
+    const Vec3 dir = pr.dx > 0 ? Vec3(pr.dx, 0, pr.dz).normalized() : Vec3(0, 0, 1);
+    EXPECT_NEAR((f - k * expect * dir).norm(), 0.0, 1e-6 * k * expect);
+    if (pr.dx == -1e-7) f_inside = f.norm();
+    if (pr.dx == 1e-7) f_outside = f.norm();
+  }
+  EXPECT_NEAR(f_outside, f_inside, 1e-5 * f_inside);
+}
+
 // The wiring: CoupledSimulation takes a shell part as the master (one-way); `symmetric` with a
 // shell master is refused (a shell part cannot be a slave), naming the contact.
 TEST(ShellContact, CoupledSimulationTakesShellMastersOneWay) {
