@@ -57,13 +57,13 @@ struct Resolution {
   int heart_layers;   ///< myocardial cell layers
   int lung_nu, lung_nv;  ///< cells medial→lateral, posterior→anterior
   double lung_h_m;    ///< target layer height
-  int tube_n;         ///< cells across a vessel section (even)
+  int tube_n;         ///< cells along a side of a vessel section's butterfly block (4n on its ring)
   double tube_h_m;    ///< station spacing along a vessel
-  int dia_n;          ///< cells across the diaphragm disc (even)
+  int dia_n;          ///< cells along a side of the diaphragm disc's butterfly block (even)
 };
 
 Resolution resolutionOf(const std::string& name) {
-  if (name == "coarse") return {4, 1, 4, 8, 0.025, 4, 0.02, 8};
+  if (name == "coarse") return {4, 1, 4, 8, 0.025, 4, 0.016, 8};
   if (name == "standard") return {6, 2, 6, 12, 0.014, 6, 0.012, 12};
   throw InputError("organs: resolution '" + name + "': expected coarse or standard");
 }
@@ -293,6 +293,74 @@ std::vector<std::array<int, 2>> gridBoundary(int n) {
   return r;
 }
 
+/// A butterfly (O-grid) section of the unit disc, the usual cure for a square grid mapped into
+/// a circle (whose four corner cells get two edges on the circle: a 162° corner at n = 4,
+/// 169° at n = 6, beyond the 160° limit of models/body/mesh_quality.h): an n×n inner block of
+/// nodes s·((1 − w)(u, v) + w·squareToDisc(u, v)), (u, v) ∈ [−1, 1]² on the grid, and `rings`
+/// layers of 4n cells from the block's boundary out to the circle, each ring node on the
+/// straight line from its block boundary node to its circle point (equal_angle: the boundary's
+/// half sides mapped to equal π/4 arcs, the equal-angle map of Ronchi et al. 1996 in 2-D; else
+/// the boundary node's own direction, the same circle points as squareToDisc's). s, w, rings
+/// chosen by measuring the section's least angle / least edge (models/organs/README.md,
+/// session 7).
+struct SectionGrid {
+  std::vector<Eigen::Vector2d> p;          ///< nodes in the unit disc
+  std::vector<std::array<int, 4>> quads;   ///< counter-clockwise in (u, v)
+  std::vector<int> boundary;               ///< the 4n circle nodes, in gridBoundary(n)'s order
+};
+
+int ij0(const std::array<int, 2>& ij, int n) { return ij[1] * (n + 1) + ij[0]; }
+
+SectionGrid butterflySection(int n, int rings, double s, double w, bool equal_angle) {
+  SectionGrid g;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double u = 2.0 * i / n - 1, v = 2.0 * j / n - 1;
+      g.p.push_back(s * ((1 - w) * Eigen::Vector2d(u, v) + w * squareToDisc(u, v)));
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      g.quads.push_back({j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i});
+  const auto bnd = gridBoundary(n);
+  const int m = static_cast<int>(bnd.size());
+  std::vector<int> prev;
+  for (const auto& ij : bnd) prev.push_back(ij[1] * (n + 1) + ij[0]);
+  std::vector<Eigen::Vector2d> circle;
+  for (const auto& ij : bnd) {
+    const double u = 2.0 * ij[0] / n - 1, v = 2.0 * ij[1] / n - 1;
+    double th;
+    if (!equal_angle) {
+      th = std::atan2(v, u);
+    } else if (u >= 1 - 1e-12) {
+      th = kPi / 4 * v;
+    } else if (v >= 1 - 1e-12) {
+      th = kPi / 2 - kPi / 4 * u;
+    } else if (u <= -1 + 1e-12) {
+      th = kPi - kPi / 4 * v;
+    } else {
+      th = 3 * kPi / 2 + kPi / 4 * u;
+    }
+    circle.emplace_back(std::cos(th), std::sin(th));
+  }
+  for (int l = 1; l <= rings; ++l) {
+    const double t = double(l) / rings;
+    std::vector<int> cur;
+    for (int b = 0; b < m; ++b) {
+      const Eigen::Vector2d& inner = g.p[static_cast<size_t>(ij0(bnd[b], n))];
+      cur.push_back(static_cast<int>(g.p.size()));
+      g.p.push_back((1 - t) * inner + t * circle[b]);
+    }
+    // ring cell b: block-side edge (b, b+1) inward, counter-clockwise with the outward layer
+    for (int b = 0; b < m; ++b) {
+      const int b1 = (b + 1) % m;
+      g.quads.push_back({prev[b], cur[b], cur[b1], prev[b1]});
+    }
+    prev = cur;
+  }
+  g.boundary = prev;
+  return g;
+}
+
 // ------------------------------------------------------------------ obstacles
 
 /// Something the lungs must wrap: its lateral extent [y_lo, y_hi] at (x, z) (empty: lo > hi).
@@ -410,8 +478,8 @@ Centreline resample(const Centreline& dense, double h) {
 }
 
 struct Tube {
-  /// per station: (n+1)² nodes of the section grid (fluid tubes: −1 inside the intermediate
-  /// sections, which have their ring only)
+  /// per station: the section's nodes (SectionGrid order; fluid tubes: −1 inside the
+  /// intermediate sections, which have their ring only)
   std::vector<std::vector<int>> station_nodes;
   std::vector<std::vector<int>> ring_nodes;     ///< per station: the 4n boundary nodes
   std::vector<Vector3d> centre;
@@ -421,17 +489,30 @@ struct Tube {
   std::vector<int> cavity_faces;
 };
 
-/// Sweeps an n×n disc grid along the centreline (parallel-transport frames), blood hexes in
-/// `blood_part`, Belytschko–Tsay wall quads on the outer surface in `wall_part` (sharing the
-/// outer nodes). `fluid` (OrganOptions::vessel_blood = "fluid_cavity"): no blood hexes and no
-/// nodes inside the intermediate sections; the two end sections are closed by caps of wall
-/// shells (the section grid, n×n quads) and the wall + caps are returned as a closed surface
-/// (Tube::cavity_faces) for a deformable/ FluidCavity.
+/// The vessels' section: a butterfly of n×n inner cells and one ring of 4n cells (the wall ring
+/// the same 4n circle points as the square grid of sessions 1–6, so the wall shells, their mass
+/// and the fluid cavities' V0 do not change). s: the block's half-side, chosen by measuring the
+/// section (n = 4: s 0.52, least edge 0.26 r, angles 63–135°; n = 6: s 0.56, least edge 0.19 r,
+/// angles 56–135°), against the square grid's 57–162° (n = 4) and 54–169° (n = 6).
+/// Largest tilt of a vessel's end section against its end chord [rad] (sweepTube).
+constexpr double kMaxEndTilt = 20.0 * kPi / 180.0;
+
+SectionGrid vesselSection(int n) { return butterflySection(n, 1, n <= 4 ? 0.52 : 0.56, 0.0, false); }
+
+/// Sweeps a butterfly disc section (vesselSection(n)) along the centreline (parallel-transport
+/// frames), blood hexes in `blood_part`, Belytschko–Tsay wall quads on the outer surface in
+/// `wall_part` (sharing the outer nodes). `fluid` (OrganOptions::vessel_blood = "fluid_cavity"):
+/// no blood hexes and no nodes inside the intermediate sections; the two end sections are
+/// closed by caps of wall shells (the section's quads) and the wall + caps are returned as a
+/// closed surface (Tube::cavity_faces) for a deformable/ FluidCavity.
 Tube sweepTube(Emitter& em, const Centreline& cl, int n, int blood_part, const std::string& blood_name,
                double blood_density, int wall_part, const std::string& wall_name,
                double wall_density, double wall_thickness, const Vector3d& t_start,
                const Vector3d& t_end, bool fluid = false) {
   Tube t;
+  const SectionGrid sec = vesselSection(n);
+  std::vector<char> on_ring(sec.p.size(), 0);
+  for (int id : sec.boundary) on_ring[static_cast<size_t>(id)] = 1;
   const int ns = static_cast<int>(cl.p.size());
   Vector3d n1 = Vector3d::UnitX();
   for (int k = 0; k < ns; ++k) {
@@ -439,6 +520,18 @@ Tube sweepTube(Emitter& em, const Centreline& cl, int n, int blood_part, const s
     Vector3d tan = (cl.p[std::min(k + 1, ns - 1)] - cl.p[std::max(k - 1, 0)]).normalized();
     if (k == 0 && t_start.norm() > 0) tan = t_start.normalized();
     if (k == ns - 1 && t_end.norm() > 0) tan = t_end.normalized();
+    if ((k == 0 || k == ns - 1) && ns > 1) {
+      // An end section given its own normal is tilted at most kMaxEndTilt from the end chord's
+      // normal plane: a section of radius r tilted by α against a chord of length h shortens
+      // the cells on one side to h − 2 r tan α, folded beyond tan α = h / (2 r) (the descending
+      // aorta's last cell in the fitted thesis cavity had a scaled Jacobian of −0.25).
+      const Vector3d chord = (k == 0 ? cl.p[1] - cl.p[0] : cl.p[k] - cl.p[k - 1]).normalized();
+      const double c = std::clamp(tan.dot(chord), -1.0, 1.0);
+      if (std::acos(c) > kMaxEndTilt) {
+        const Vector3d perp = (tan - c * chord).normalized();
+        tan = std::cos(kMaxEndTilt) * chord + std::sin(kMaxEndTilt) * perp;
+      }
+    }
     if (k == 0) {
       const Vector3d ref = std::fabs(tan.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
       n1 = (ref - ref.dot(tan) * tan).normalized();
@@ -448,33 +541,29 @@ Tube sweepTube(Emitter& em, const Centreline& cl, int n, int blood_part, const s
     const Vector3d n2 = tan.cross(n1);
     std::vector<int> nodes;
     const bool full = !fluid || k == 0 || k == ns - 1;  // fluid: interior nodes at the caps only
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        if (!full && i > 0 && i < n && j > 0 && j < n) {
-          nodes.push_back(-1);
-          continue;
-        }
-        const Eigen::Vector2d d = squareToDisc(2.0 * i / n - 1, 2.0 * j / n - 1);
-        nodes.push_back(em.node(cl.p[k] + cl.r[k] * (d.x() * n1 + d.y() * n2)));
+    for (size_t q = 0; q < sec.p.size(); ++q) {
+      if (!full && !on_ring[q]) {
+        nodes.push_back(-1);
+        continue;
       }
+      const Eigen::Vector2d& d = sec.p[q];
+      nodes.push_back(em.node(cl.p[k] + cl.r[k] * (d.x() * n1 + d.y() * n2)));
+    }
     std::vector<int> ring;
-    for (const auto& ij : gridBoundary(n)) ring.push_back(nodes[ij[1] * (n + 1) + ij[0]]);
+    for (int id : sec.boundary) ring.push_back(nodes[static_cast<size_t>(id)]);
     t.station_nodes.push_back(std::move(nodes));
     t.ring_nodes.push_back(std::move(ring));
     t.centre.push_back(cl.p[k]);
     t.radius.push_back(cl.r[k]);
   }
-  // Blood hexes between consecutive stations.
+  // Blood hexes between consecutive stations (the section's quads are counter-clockwise in
+  // (n1, n2), n1 × n2 = the tangent: positive hexes).
   for (int k = 0; k + 1 < ns && !fluid; ++k) {
     const auto& a = t.station_nodes[k];
     const auto& b = t.station_nodes[k + 1];
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        auto at = [&](const std::vector<int>& s, int ii, int jj) { return s[jj * (n + 1) + ii]; };
-        addHex(em, blood_part, blood_name, blood_density,
-               {at(a, i, j), at(a, i + 1, j), at(a, i + 1, j + 1), at(a, i, j + 1), at(b, i, j),
-                at(b, i + 1, j), at(b, i + 1, j + 1), at(b, i, j + 1)});
-      }
+    for (const auto& q : sec.quads)
+      addHex(em, blood_part, blood_name, blood_density,
+             {a[q[0]], a[q[1]], a[q[2]], a[q[3]], b[q[0]], b[q[1]], b[q[2]], b[q[3]]});
   }
   // Wall shells on the outer surface.
   for (int k = 0; k + 1 < ns; ++k) {
@@ -493,9 +582,9 @@ Tube sweepTube(Emitter& em, const Centreline& cl, int n, int blood_part, const s
     }
   }
   if (!fluid) return t;
-  // Fluid tube: end caps (wall shells on the section grid) and the closed cavity surface, each
-  // quad oriented away from the fluid: wall quads away from the local centreline point, caps
-  // along the outward tangent.
+  // Fluid tube: end caps (wall shells on the section's quads) and the closed cavity surface,
+  // each quad oriented away from the fluid: wall quads away from the local centreline point,
+  // caps along the outward tangent.
   for (int k = 0; k + 1 < ns; ++k) {
     const auto& ra = t.ring_nodes[k];
     const auto& rb = t.ring_nodes[k + 1];
@@ -510,15 +599,13 @@ Tube sweepTube(Emitter& em, const Centreline& cl, int n, int blood_part, const s
   for (const int k : {0, ns - 1}) {
     const auto& s = t.station_nodes[k];
     const Vector3d outward = k == 0 ? Vector3d(t.centre[0] - t.centre[1]) : Vector3d(t.centre[k] - t.centre[k - 1]);
-    auto at = [&](int ii, int jj) { return s[jj * (n + 1) + ii]; };
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const std::array<int, 4> q{at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)};
-        em.b.addElement(wall_part, {q[0], q[1], q[2], q[3]});
-        const double area = 0.5 * ((em.at(q[2]) - em.at(q[0])).cross(em.at(q[3]) - em.at(q[1]))).norm();
-        em.out.part_mass_kg[wall_name] += wall_density * wall_thickness * area;
-        appendOutwardQuad(em, q, outward, t.cavity_faces);
-      }
+    for (const auto& sq : sec.quads) {
+      const std::array<int, 4> q{s[sq[0]], s[sq[1]], s[sq[2]], s[sq[3]]};
+      em.b.addElement(wall_part, {q[0], q[1], q[2], q[3]});
+      const double area = 0.5 * ((em.at(q[2]) - em.at(q[0])).cross(em.at(q[3]) - em.at(q[1]))).norm();
+      em.out.part_mass_kg[wall_name] += wall_density * wall_thickness * area;
+      appendOutwardQuad(em, q, outward, t.cavity_faces);
+    }
   }
   return t;
 }
@@ -1370,27 +1457,34 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
   }
 
   // ---------------- diaphragm mesh: an elliptic disc, one hex layer
+  // A butterfly section (dia_n × dia_n inner block, 2 rings of 4 dia_n cells, block half-side
+  // 0.62, rounded w = 0.4, equal-angle circle points: chosen by measuring the section on
+  // ellipses of axis ratio 1–1.5, angles 53–139°, longest edge 0.29 of the AP semi-axis) instead
+  // of the square grid of sessions 1–6, whose four rim corner cells had 172–175° corners and
+  // scaled Jacobians 0.08–0.13 (models/organs/README.md, session 7).
   {
-    const int n = res.dia_n;
+    const SectionGrid sec = butterflySection(res.dia_n, 2, 0.62, 0.4, true);
+    const int np = static_cast<int>(sec.p.size());
     const CavityLevel l0 = env.at(z_dia), l1 = env.at(z_dia + t_dia);
-    std::vector<int> g((n + 1) * (n + 1) * 2);
+    std::vector<int> g(static_cast<size_t>(2 * np));
     for (int k = 0; k <= 1; ++k) {
       const CavityLevel& l = k == 0 ? l0 : l1;
       const double z = z_dia + k * t_dia;
       // dia_inset_m inside the envelope (0.5 mm without a wall: the rim nodes inside it)
       const double ax = l.semi_ap - dia_inset_m, by = l.semi_lat - dia_inset_m;
-      for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-          const Eigen::Vector2d dd = squareToDisc(2.0 * i / n - 1, 2.0 * j / n - 1);
-          g[(k * (n + 1) + j) * (n + 1) + i] = em.node(Vector3d(l.x_centre + ax * dd.x(), by * dd.y(), z));
-        }
+      for (int q = 0; q < np; ++q) {
+        const Eigen::Vector2d& dd = sec.p[static_cast<size_t>(q)];
+        g[static_cast<size_t>(k * np + q)] = em.node(Vector3d(l.x_centre + ax * dd.x(), by * dd.y(), z));
+      }
     }
-    addGridHexes(em, g, n, n, 1, [&](int, int, int) { return p_dia; }, {{p_dia, {"diaphragm", cards.rho_diaphragm}}});
+    // quads counter-clockwise seen from +z, the second level above: positive hexes
+    for (const auto& q : sec.quads)
+      addHex(em, p_dia, "diaphragm", cards.rho_diaphragm,
+             {g[q[0]], g[q[1]], g[q[2]], g[q[3]], g[np + q[0]], g[np + q[1]], g[np + q[2]], g[np + q[3]]});
     std::vector<int> rim, crura, top;
     for (int k = 0; k <= 1; ++k)
-      for (const auto& ij : gridBoundary(n)) rim.push_back(g[(k * (n + 1) + ij[1]) * (n + 1) + ij[0]]);
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) top.push_back(g[((n + 1) + j) * (n + 1) + i]);
+      for (int id : sec.boundary) rim.push_back(g[static_cast<size_t>(k * np + id)]);
+    for (int q = 0; q < np; ++q) top.push_back(g[static_cast<size_t>(np + q)]);
     // Crura: the rim nodes behind the envelope centre within 60 mm of the midline, tied to the
     // vertebra nearest the diaphragm (the real crura reach L1–L3; ASSUMED simplification).
     for (int id : rim) {

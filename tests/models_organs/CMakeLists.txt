@@ -2,7 +2,7 @@
 # organs do not link the whole body library.
 costa_add_test(costa_models_organs_tests
   SOURCES test_organs.cpp test_organs_wall.cpp test_organs_stability.cpp organs_stability.cpp
-          test_organs_layers.cpp test_organs_impact_cards.cpp
+          test_organs_layers.cpp test_organs_impact_cards.cpp test_organs_quality.cpp
           ${CMAKE_SOURCE_DIR}/models/body/mesh_quality.cpp
   LIBS costa_models_organs costa_models_skeleton costa_models_thorax)
 # The heart-element comparison (four 20 ms runs): ctest label `long`, outside CI.
