@@ -912,8 +912,11 @@ OrgansMesh buildOrgansIn(fe::MeshBuilder& builder, const Anatomy& a, const Organ
   Emitter em(builder, out);
 
   // ---------------- diaphragm geometry
-  // One hex layer, 5 mm thick (ASSUMED: ultrasound thickness 2–5 mm; one layer so that the
-  // diaphragm's faces can take part in hex surface contact and tied contact).
+  // One hex layer, 5 mm thick (ASSUMED, the upper end of the measured thickness: ultrasound in
+  // the zone of apposition 1.7 ± 0.2 mm at FRC, 4.5 ± 0.9 mm at TLC — Ueki et al., Thorax 50
+  // (1995) 1157–61 — and 1.2–2.3 mm across the dome, Ultrasound Med Biol 48 (2022) 1833–39;
+  // one layer so that the diaphragm's faces can take part in hex surface contact and tied
+  // contact, and not thinner: its cells' stable step and aspect).
   const double t_dia = 0.005;
   const double z_dia = env.z_bottom();
   out.z_diaphragm_m = z_dia;
