@@ -13,6 +13,7 @@
 
 #include "cases/harness/contact_curves.h"
 #include "cases/harness/hybrid_case.h"
+#include "cases/harness/rigid_loop.h"
 #include "cases/harness/run_summary.h"
 #include "cases/harness/sensors.h"
 #include "cases/harness/skeleton_contact.h"
@@ -70,17 +71,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-// Body region of each GEBOD segment, which selects its contact curve (the sled's
-// contact_curves.csv, README "Sled case").
-std::string regionOf(const std::string& segment) {
-  if (segment == "upper_torso") return "thorax";
-  if (segment == "middle_torso") return "abdomen";
-  if (segment == "lower_torso") return "pelvis";
-  if (segment == "head" || segment == "neck") return "head";
-  if (segment.find("arm") != std::string::npos) return "arm";
-  return "leg";
-}
-
 // Posture "A" or "A+B": A, then every joint that B moves (relative to the nominal "standing")
 // set to B's angles (exact when A and B move different joints, e.g. seated + arms).
 void applyPosture(rigid::Skeleton& s, const std::string& file, const std::string& posture) {
@@ -103,24 +93,6 @@ void applyPosture(rigid::Skeleton& s, const std::string& file, const std::string
     for (std::size_t i = 0; i < qb[j].size(); ++i) moved |= std::fabs(qb[j][i] - q0[j][i]) > 1e-12;
     if (moved) s.setJointAngles(j, qb[j]);
   }
-}
-
-double extentAlong(const rigid::Skeleton& s, int i, const Vec3& d) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  return d.dot(rc::supportPoint(e, d));
-}
-
-// Overlap of the impactor shape placed at (R, p) with segment i's ellipsoid [m].
-double overlap(const rigid::Skeleton& s, int i, const rc::ObstacleShape& shape, const Mat33& R, const Vec3& p) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  rc::ContactGeometry g;
-  if (shape.kind == rc::ObstacleShape::Kind::kCylinder)
-    g = rc::contactEllipsoidCylinder(e, rc::CylinderPose{p, R, shape.radius_m, shape.half_length_m});
-  else
-    g = rc::contactEllipsoidBox(e, rc::BoxPose{p, R, shape.half_extents_m});
-  return g.touching ? g.depth_m : 0.0;
 }
 
 Json phasesJson(const analysis::CorridorRating& r) {
@@ -654,7 +626,7 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
   const std::string curves_file = spec.contact_curves_file.empty() ? sledCurvesPath() : spec.contact_curves_file;
   const auto regions = readContactCurves(curves_file, spec.stiffness_scale, spec.damping_scale);
   hc.start([&](const std::string& link, int) {
-    return regionContactLaw(regions.at(regionOf(link)), spec.impactor_friction);
+    return regionContactLaw(regions.at(gebodContactRegion(link)), spec.impactor_friction);
   });
   const int k_imp = hc.obstacleBody(k_obs);
   const rigid::Skeleton& skel = hc.skeleton();
@@ -1175,32 +1147,12 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
   // Impactor frame: z_B = d (its face at +z_B), y_B = up, x_B = y_B × z_B (horizontal).
   const Mat33 R_imp = impactorRotation(d);
   const double h = halfDepth(shape);
-  // Face centre at p_T − s·d; overlap(s) falls as s grows: bisect for the first touch.
+  // Face centre at p_T − s·d: the first touch, then the gap.
   auto centreAt = [&](double s) { return Vec3(p_T - d * (s + h)); };
-  auto maxOverlap = [&](double s, int* which) {
-    double best = 0.0;
-    for (int i = 0; i < n_body; ++i) {
-      const double o = overlap(skel, i, shape, R_imp, centreAt(s));
-      if (o > best) {
-        best = o;
-        if (which) *which = i;
-      }
-    }
-    return best;
-  };
-  double s_lo = -0.05, s_hi = 2.0;
-  if (!(maxOverlap(s_lo, nullptr) > 0))
-    throw InputError(setups_file + ": setup " + setup.name + ": the aim line through " + setup.target_segment +
-                     " misses the body (check target_segment/target_dz_mm)");
-  if (maxOverlap(s_hi, nullptr) > 0)
-    throw InputError(setups_file + ": setup " + setup.name + ": the body reaches 2 m out along the aim line");
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (s_lo + s_hi);
-    (maxOverlap(mid, nullptr) > 0 ? s_lo : s_hi) = mid;
-  }
-  int first_segment = -1;
-  maxOverlap(s_lo, &first_segment);
-  const double s0 = s_hi + spec.gap_m;
+  const AimTouch touch = firstTouchAlongAim(skel, n_body, shape, R_imp, p_T, d, h,
+                                              setups_file + ": setup " + setup.name, setup.target_segment);
+  const int first_segment = touch.segment;
+  const double s0 = touch.distance_m + spec.gap_m;
   skel.setFreeBodyPose(k_imp, rigid::Pose{R_imp, centreAt(s0)});
   skel.setFreeBodyVelocity(k_imp, rigid::Velocity{Vec3::Zero(), speed * d});
 
@@ -1231,19 +1183,12 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
   std::map<std::pair<std::string, int>, int> law_of;
   for (std::size_t j = 0; j < model.obstacles.size(); ++j)
     for (int i = 0; i < n_body; ++i) {
-      const std::string region = regionOf(skel.segments()[static_cast<std::size_t>(i)].name);
+      const std::string region = gebodContactRegion(skel.segments()[static_cast<std::size_t>(i)].name);
       const auto key = std::make_pair(region, static_cast<int>(j));
       if (!law_of.count(key)) {
-        const RegionLaw& r = regions.at(region);
-        rc::ContactLaw law;
-        law.force_N_vs_penetration_m = r.curve;
-        law.damping_Ns_per_m = r.damping_Ns_per_m;
-        law.damping_ramp_m = r.damping_ramp_m;
-        law.mu_static = law.mu_dynamic = static_cast<int>(j) == j_imp ? spec.impactor_friction : spec.seat_friction;
-        law.stribeck_velocity_m_per_s = 0.1;
-        law.regularisation_velocity_m_per_s = 0.01;
         law_of[key] = static_cast<int>(model.laws.size());
-        model.laws.push_back(law);
+        model.laws.push_back(regionContactLaw(
+            regions.at(region), static_cast<int>(j) == j_imp ? spec.impactor_friction : spec.seat_friction));
       }
       model.pair_law[{i, static_cast<int>(j)}] = law_of[key];
     }
@@ -1258,22 +1203,14 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
   const Vec3 F_cable = -m_imp * g_G;
 
   auto evaluateContact = [&]() {
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const rigid::Pose X = skel.pose(static_cast<int>(i));
-      const rigid::Velocity V = skel.velocity(static_cast<int>(i));
-      bodies[i] = {X.R_GB, X.p_GB, V.w_GB, V.v_GB};
-    }
+    fillBodyStates(skel, bodies);
     const auto& bi = bodies[static_cast<std::size_t>(k_imp)];
     contact.setObstacleState(j_imp, bi.R_GB, bi.p_GB, bi.w_GB, bi.v_GB);
     contact.evaluate(skel.time(), bodies, ev);
   };
 
   // ---- 6. reference quantities --------------------------------------------------------------
-  auto bodyMomentum = [&]() {
-    Vec3 p = Vec3::Zero();
-    for (int i = 0; i < n_body; ++i) p += skel.segments()[static_cast<std::size_t>(i)].mass_kg * skel.comVelocity(i);
-    return p;
-  };
+  auto bodyMomentum = [&]() { return bodyLinearMomentum(skel, n_body); };
   const double body_mass = skel.totalMass() - m_imp;
   const int k_neck = skel.segmentIndex("neck");  // its origin: the lower-neck joint, the T1 proxy
   auto faceCentre = [&]() {
@@ -1364,25 +1301,16 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
 
   // ---- 8. the time loop ---------------------------------------------------------------------
   const double dt = spec.dt_s;
-  const long n_steps = static_cast<long>(std::ceil(spec.end_time_s / dt - 1e-9));
-  const long output_every = std::max(1L, static_cast<long>(std::llround(spec.output_interval_s / dt)));
-  const long summary_every = std::max(1L, static_cast<long>(std::llround(0.01 / dt)));
-  const long vtk_every = spec.vtk_interval_s > 0 ? std::max(1L, static_cast<long>(std::llround(spec.vtk_interval_s / dt))) : 0;
-  std::unique_ptr<VtkFrames> vtk;
-  std::vector<rc::EllipsoidPose> vtk_ellipsoids(static_cast<std::size_t>(skel.segmentCount()));
-  if (vtk_every > 0) {
-    vtk = std::make_unique<VtkFrames>(spec.out_dir);
-    vtk->writeObstacles(model);
-  }
+  const StepSchedule schedule =
+      StepSchedule::make(dt, spec.end_time_s, spec.output_interval_s, 0.01, spec.vtk_interval_s);
+  const long n_steps = schedule.steps;
+  std::unique_ptr<EllipsoidAnimation> vtk;
+  if (schedule.vtk_every > 0) vtk = std::make_unique<EllipsoidAnimation>(spec.out_dir, model, skel.segmentCount());
   Progress progress("pendulum " + setup.name, spec.end_time_s, spec.progress);
-  const auto& joints = skel.joints();
-  const auto& curves = skel.jointCurves();
   double joint_damping_J = 0.0, external_work_J = 0.0, drive_impulse_Ns = 0.0;
   double t_contact = -1.0, face_at_contact = 0.0;
   bool pulse_done = false;
-  analysis::Series force_t{{}, {}, "impact_force", "N"}, defl_t{{}, {}, "deflection", "m"};
-  analysis::Series ma_t{{}, {}, "impactor_force_ma", "N"}, disp_t{{}, {}, "impactor_displacement", "m"};
-  analysis::Series t1_t{{}, {}, "impactor_T1_deflection", "m"};
+  ImpactTraces traces("impactor");
   Vec3 v_imp_prev = skel.velocity(k_imp).v_GB;
   std::string status = "completed";
   long n = 0;
@@ -1429,7 +1357,7 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
       const Vec3 c_target = skel.ellipsoidPose(k_target).p_GB;
       const double deflection = disp - (c_target - target0).dot(d);
       const double t1_defl = t1_dist0 - (face - skel.pose(k_neck).p_GB).norm();
-      if (n % output_every == 0 || n == n_steps) {
+      if (schedule.isOutputStep(n)) {
         std::size_t k = 0;
         row[k++] = t;
         row[k++] = F_d;
@@ -1445,50 +1373,24 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
         row[k++] = F_drive.dot(d);
         row[k++] = j_seat >= 0 ? -ev.force_on_obstacle_N[static_cast<std::size_t>(j_seat)].z() : 0.0;
         row[k++] = skel.energy().kinetic;
-        {
-          int count = 0;
-          double deepest = 0.0;
-          for (const auto& c : ev.contacts)
-            if (c.obstacle == j_imp) {
-              ++count;
-              deepest = std::max(deepest, c.depth_m);
-            }
-          row[k++] = count;
-          row[k++] = deepest;
-        }
+        const ObstacleContacts on_impactor = obstacleContacts(ev, j_imp);
+        row[k++] = on_impactor.count;
+        row[k++] = on_impactor.deepest_m;
         for (const char* seg : {"head", "upper_torso", "middle_torso", "lower_torso"}) {
           const Vec3 x = skel.comLocation(skel.segmentIndex(seg));
           for (int q = 0; q < 3; ++q) row[k++] = x[q];
         }
         history.write(row);
-        force_t.t.push_back(t);
-        force_t.y.push_back(F_d);
-        ma_t.t.push_back(t);
-        ma_t.y.push_back(F_ma);
-        defl_t.t.push_back(t);
-        defl_t.y.push_back(deflection);
-        disp_t.t.push_back(t);
-        disp_t.y.push_back(disp);
-        t1_t.t.push_back(t);
-        t1_t.y.push_back(t1_defl);
+        traces.push(t, F_d, F_ma, deflection, disp, t1_defl);
       }
-      if (vtk && (n % vtk_every == 0 || n == n_steps)) {
-        for (int i = 0; i < skel.segmentCount(); ++i) {
-          const rigid::Pose E = skel.ellipsoidPose(i);
-          vtk_ellipsoids[static_cast<std::size_t>(i)] = {E.p_GB, E.R_GB, skel.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-        }
-        vtk->writeFrame(t, vtk_ellipsoids);
-      }
+      if (vtk && schedule.isVtkStep(n)) vtk->write(t, skel);
       if (!std::isfinite(skel.linearMomentum().squaredNorm()) || !std::isfinite(F_d)) {
         status = "failed: non-finite state at t = " + fixed(t, 6) + " s";
         break;
       }
       if (n == n_steps) break;
       totals.accumulate(ev, dt);
-      for (std::size_t k = 0; k < joints.size(); ++k) {
-        const std::vector<double> qd = skel.jointRates(static_cast<int>(k));
-        for (const double w : qd) joint_damping_J -= rigid::jointDampingTorque(joints[k], curves, w) * w * dt;
-      }
+      addJointDampingWork(skel, dt, joint_damping_J);
       const Vec3 F_ext = F_cable + F_drive;  // non-contact external forces on the impactor
       drive_impulse_Ns += F_drive.dot(d) * dt;
       v_imp_prev = v_imp;
@@ -1496,7 +1398,7 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
       // W += F·(v(t) + v(t+dt))/2·dt (the force is held over the step) [J].
       external_work_J += 0.5 * F_ext.dot(v_imp + skel.velocity(k_imp).v_GB) * dt;
       progress.update(skel.time());
-      if ((n + 1) % summary_every == 0) writeSummary("running", skel.time(), n + 1);
+      if ((n + 1) % schedule.summary_every == 0) writeSummary("running", skel.time(), n + 1);
     }
   } catch (const InputError&) {
     throw;
@@ -1553,18 +1455,18 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
     const analysis::Peak p = analysis::peakMax(s);
     responses[s.name] = {{"peak", p.value}, {"time_s", p.time}, {"unit", unit}};
   };
-  addPeak(force_t, "N");
-  addPeak(ma_t, "N");
-  addPeak(defl_t, "m");
-  addPeak(disp_t, "m");
-  addPeak(t1_t, "m");
+  addPeak(traces.force, "N");
+  addPeak(traces.ma, "N");
+  addPeak(traces.deflection, "m");
+  addPeak(traces.displacement, "m");
+  addPeak(traces.t1, "m");
   responses["impulse"] = {{"peak", impulse}, {"time_s", skel.time()}, {"unit", "N*s"}};
   {
-    analysis::Series c = analysis::compression(defl_t, depth0);
+    analysis::Series c = analysis::compression(traces.deflection, depth0);
     c.name = "compression";
     addPeak(c, "1");
     try {
-      analysis::Series vc = analysis::viscousCriterion(defl_t, depth0);
+      analysis::Series vc = analysis::viscousCriterion(traces.deflection, depth0);
       vc.name = "vc";
       addPeak(vc, "m/s");
     } catch (const std::exception& e) {
@@ -1579,7 +1481,7 @@ PendulumResult runPendulum(const PendulumSpec& spec, const std::map<std::string,
   summary["responses"] = responses;
   summary["contact_onset_s"] = t_contact;
 
-  addRatings(summary, setup, speed, t_contact, force_t, defl_t, corridors_file, thesis_file, spec.out_dir);
+  addRatings(summary, setup, speed, t_contact, traces.force, traces.deflection, corridors_file, thesis_file, spec.out_dir);
   writeSummary(status, skel.time(), n);
 
   if (spec.report) {
