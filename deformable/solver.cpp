@@ -299,6 +299,14 @@ ExplicitSolver::ExplicitSolver(const Mesh& mesh, LoadCase loads, SolverOptions o
     for (int d = 0; d < 3; ++d)
       if (f[1] == -1 || f[1] == d) dofKind_[3 * f[0] + d] = 1;
   }
+  erodeInverted_.assign(mesh_.parts.size(), 0);
+  for (const int p : options_.erodeInvertedParts) {
+    if (p < 0 || p >= static_cast<int>(mesh_.parts.size()))
+      throw InputError("solver options: erodeInvertedParts: part index " + std::to_string(p) +
+                       " out of range (the mesh has " + std::to_string(mesh_.parts.size()) +
+                       " parts)");
+    erodeInverted_[p] = 1;
+  }
   rotationFixed_.assign(mesh_.rotaryInertia.empty() ? 0 : 3 * n, 0);
   for (const auto& f : loads_.fixedRotations) {
     checkNode(f[0], "fixed rotation");
@@ -418,6 +426,7 @@ State ExplicitSolver::initialState() const {
   double ke = 0;
   for (int i = 0; i < 3 * n; ++i) ke += 0.5 * mesh_.mass[i / 3] * s.v[i] * s.v[i];
   s.energy.kinetic = s.energy.initial = ke;
+  s.erodedInvertedPerPart.assign(mesh_.parts.size(), 0);
   partEnergies(s, s.partEnergyOlder);
   s.partEnergyNewer = s.partEnergyOlder;
   return s;
@@ -638,11 +647,15 @@ void ExplicitSolver::handleFailures(State& s) const {
     BlockState& bs = s.blocks[b];
     for (int e = 0; e < mesh_.blocks[b].size(); ++e) {
       if (bs.status[e] != 2 && bs.status[e] != 3) continue;
-      if (bs.status[e] == 2 && !options_.erodeFailedElements)
+      const int part = mesh_.blocks[b].part;
+      if (bs.status[e] == 2 && !options_.erodeFailedElements && !erodeInverted_[part])
         throw SimulationError(timeLabel(s.time) + ", step " + std::to_string(s.steps) + ": " +
                               describeElement(mesh_, b, e) +
                               ": volume non-positive or not finite (element inverted or the "
-                              "run unstable); set erodeFailedElements to erode such elements");
+                              "run unstable); set erodeFailedElements, or list the part in "
+                              "erodeInvertedParts, to erode such elements");
+      if (bs.status[e] == 2 && part < static_cast<int>(s.erodedInvertedPerPart.size()))
+        ++s.erodedInvertedPerPart[part];
       // Erosion (material failure always; inversion when enabled): the element's stored
       // energy leaves the internal/hourglass totals.
       bs.status[e] = 1;

@@ -68,6 +68,16 @@ struct SolverOptions {
   /// Elements whose volume goes non-positive (or NaN) are eroded and counted instead of
   /// stopping the run.
   bool erodeFailedElements = false;
+  /// Part-restricted erosion: Mesh::parts indices whose elements that invert (volume non-positive or NaN) are
+  /// eroded instead of stopping the run; an inverted element of any other part still throws the
+  /// SimulationError naming time, part and element. Empty (default): none. Ignored for the parts
+  /// when erodeFailedElements (all parts) is set. Erosions are counted per part
+  /// (State::erodedInvertedPerPart). An index out of range is an InputError. Precedent: LS-DYNA
+  /// terminates on a negative volume "unless ERODE in *CONTROL_TIMESTEP is set to 1 and DTMIN in
+  /// *CONTROL_TERMINATION is set to any nonzero value in which case the offending element is
+  /// deleted and the calculation continues" (lsdyna.ansys.com/negative-volumes-in-brick-elements-2);
+  /// ERODE is global there, restricted to named parts here.
+  std::vector<int> erodeInvertedParts;
   /// Energy blow-up: ExplicitSolver::step stops the run when the energy created, i.e. the
   /// balance error E_err = (kinetic + internal + hourglass + damping + eroded) − (initial +
   /// external work) [J], exceeds this fraction of the energy scale
@@ -171,6 +181,7 @@ private:
   std::vector<std::uint8_t> dofKind_;
   std::vector<int> dofMotion_;
   std::vector<std::uint8_t> rotationFixed_;  ///< per rotational dof: 1 fixed
+  std::vector<std::uint8_t> erodeInverted_;  ///< per part: 1 = inverted elements erode (options)
   std::vector<std::vector<int>> partNodes_;  ///< per part: its nodes, once each, ascending
   ExecutionPlan plan_;                        ///< internalForces' tasks and levels
   int elementCount_ = 0;                      ///< elements of all blocks (parallelMinElements)

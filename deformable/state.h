@@ -96,6 +96,9 @@ struct State {
   Energies energy;
   ControllingElement controlling;
   int erodedCount = 0;
+  /// Per Mesh part: elements eroded because they inverted (SolverOptions::erodeInvertedParts or
+  /// erodeFailedElements); sized by initialState                               (internalForces)
+  std::vector<int> erodedInvertedPerPart;
   /// Energy per part [J] (kinetic of the part's nodes + internal + hourglass of its live
   /// elements) at the last two checkpoints (every kEnergyCheckpointSteps steps of
   /// ExplicitSolver::step; both at t = 0 after initialState), and their times [s]: the energy

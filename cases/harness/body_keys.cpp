@@ -20,6 +20,7 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.organ_lung_mesh = s.text("organ_lung_mesh", k.organ_lung_mesh);
   k.organ_contact_face_gauss_order = s.integer("organ_contact_face_gauss_order", k.organ_contact_face_gauss_order);
   k.rib_material = s.text("rib_material", k.rib_material);
+  k.erode_inverted_parts = s.text("erode_inverted_parts", k.erode_inverted_parts);
   if (k.cavity != "thesis" && k.cavity != "filled")
     throw InputError("--set cavity: expected thesis or filled, got `" + k.cavity + "`");
   if (k.organ_heart_wall_layers < 0 || k.organ_heart_wall_layers > 8)
@@ -66,6 +67,7 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["organ_lung_mesh"] = k.organ_lung_mesh;
   into["organ_contact_face_gauss_order"] = k.organ_contact_face_gauss_order;
   into["rib_material"] = k.rib_material;
+  into["erode_inverted_parts"] = k.erode_inverted_parts;
 }
 
 Json hybridBodyKeysJson(const HybridBodyKeys& k) {

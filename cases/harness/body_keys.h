@@ -35,6 +35,13 @@ struct HybridBodyKeys {
   /// 2005) | plasticity_kindig_section (Kemper 2005 with the rib sections calibrated to Kindig
   /// 2009 initial stiffness, models/thorax kKindigSectionScale).
   std::string rib_material = models::BodyOptions{}.rib_material;
+  /// Comma-separated FE part names (e.g. heart_blood,aorta_blood) whose INVERTED elements erode
+  /// instead of stopping the run (a crash-code remedy, LS-DYNA *CONTROL_TIMESTEP ERODE restricted
+  /// to parts; fe::SolverOptions::erodeInvertedParts). Not a BodyOptions field: it reaches the run
+  /// through HybridCaseOptions::erode_inverted_parts (hybridCaseOptions, hybrid_case.h). Empty
+  /// (default): nothing erodes for inversion. The names are checked against the body's parts when
+  /// the body is built (InputError listing them).
+  std::string erode_inverted_parts;
 };
 
 /// Reads the keys from `s` into `keys` (absent: the value already there). `shoulder_fe_bones`

@@ -40,10 +40,44 @@ std::string fixed6(double x) {
 
 }  // namespace
 
+std::vector<std::string> erodeInvertedPartList(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a <= list.size()) {
+    const std::size_t b = std::min(list.find(',', a), list.size());
+    std::string item = list.substr(a, b - a);
+    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+    if (first != std::string::npos) out.push_back(item.substr(first, last - first + 1));
+    a = b + 1;
+  }
+  return out;
+}
+
 HybridCase::HybridCase(const HybridCaseOptions& options) : options_(options) {
   options_.coupling.clear_external_forces = false;  // the rigid stage fills the buffer first
   std::filesystem::create_directories(options_.out_dir);
   body_ = std::make_unique<models::HybridBody>(models::buildHybridBody(options_.body, options_.out_dir + "/body"));
+  if (options_.dt_safety > 0) {
+    if (!(options_.dt_safety <= 1.0)) throw InputError("hybrid case: dt_safety must be in (0, 1]");
+    body_->solver_options.dtSafety = options_.dt_safety;
+  }
+  // Part-restricted erosion of inverted elements (fe::SolverOptions::erodeInvertedParts).
+  if (!options_.erode_inverted_parts.empty()) {
+    const auto& parts = body_->mesh.parts;
+    std::vector<int>& idx = body_->solver_options.erodeInvertedParts;
+    for (const std::string& name : options_.erode_inverted_parts) {
+      int found = -1;
+      for (std::size_t p = 0; p < parts.size(); ++p)
+        if (parts[p].name == name) found = static_cast<int>(p);
+      if (found < 0) {
+        std::string list;
+        for (const auto& p : parts) list += (list.empty() ? "" : ", ") + p.name;
+        throw InputError("--set erode_inverted_parts: `" + name + "` is not an FE part of this body (deformable " +
+                         std::to_string(options_.body.deformable.size()) + " segment(s)); its parts are: " + list);
+      }
+      if (std::find(idx.begin(), idx.end(), found) == idx.end()) idx.push_back(found);
+    }
+  }
   skel_ = body_->skeleton.get();
   mesh_ = &body_->mesh;
   n_body_links_ = skel_->segmentCount();
@@ -277,6 +311,38 @@ void HybridCase::start(const RigidLawFor& law_for) {
   skel_ = &bsim_->sim().skeleton();
   mesh_ = &bsim_->body().mesh;
   started_ = true;
+  // Per-part energies: every node to the lowest part index among the blocks that use it.
+  node_part_.assign(mesh_->X.size() / 3, -1);
+  for (const auto& blk : mesh_->blocks)
+    for (const int nd : blk.conn) {
+      int& p = node_part_[static_cast<std::size_t>(nd)];
+      if (p < 0 || blk.part < p) p = blk.part;
+    }
+  if (options_.part_energies) {
+    std::vector<Column> cols = {{"time", "s"}};
+    for (const auto& p : mesh_->parts)
+      for (const char* q : {"kinetic", "internal", "hourglass", "damping"}) cols.push_back({p.name + "_" + q, "J"});
+    for (const auto& p : mesh_->parts) {
+      cols.push_back({p.name + "_max_speed", "m/s"});
+      cols.push_back({p.name + "_max_speed_node", "1"});
+    }
+    cols.push_back({"unassigned_kinetic", "J"});
+    for (const auto& c : mesh_->fluidCavities) {
+      cols.push_back({"cavity_" + c.name + "_energy", "J"});
+      cols.push_back({"cavity_" + c.name + "_pressure", "Pa"});
+      cols.push_back({"cavity_" + c.name + "_volume", "m3"});
+    }
+    for (const char* q : {"fe_kinetic", "fe_internal", "fe_hourglass", "fe_damping", "fe_eroded", "fe_external_work",
+                          "rigid_kinetic", "rigid_potential", "rigid_external_work"})
+      cols.push_back({q, "J"});
+    for (const auto& r : bsim_->sim().interfaces())
+      for (const char* q : {"work", "elastic", "dissipated"}) cols.push_back({"iface_" + r.name + "_" + q, "J"});
+    for (const char* q : {"contact_work", "contact_elastic", "contact_dissipated", "joint_damping", "initial",
+                          "energy_residual"})
+      cols.push_back({q, "J"});
+    pe_row_.assign(cols.size(), 0.0);
+    pe_writer_ = std::make_unique<TimeHistoryWriter>(options_.out_dir + "/part_energies.csv", std::move(cols));
+  }
   body_mass_kg_ = 0;
   for (int i = 0; i < n_body_links_; ++i) body_mass_kg_ += skel_->segments()[static_cast<std::size_t>(i)].mass_kg;
   for (const auto& ss : segment_sets_)
@@ -357,8 +423,11 @@ void HybridCase::step(const PreStep& pre_step) {
         damper_power_W += rigid::jointDampingTorque(joints[j], curves, w) * w;
   }
   const double t0 = s.time();
+  const double dt_half_before = s.feState().dtPrevious;  // dt^{n−½} (0 before the first step)
   s.step();
   const double dt = s.time() - t0;
+  // dt_avg of the FE velocity update just taken: v^{n+½} = v^{n−½} + dt_avg aⁿ (solver.h).
+  last_dt_avg_ = dt_half_before > 0 ? 0.5 * (dt_half_before + s.feState().dt) : 0.5 * s.feState().dt;
   joint_damping_J_ -= damper_power_W * dt;
   totals_->accumulate(ev_, dt);
   ++steps_;
@@ -369,6 +438,8 @@ std::string HybridCase::run(double end_time_s, double output_interval_s, const R
                             const PreStep& pre_step, const std::function<void(double)>& progress) {
   if (!started_) throw InputError("hybrid case: run() before start()");
   double next_output = 0.0;
+  const double pe_dt = options_.part_energies_interval_s;
+  double next_pe = std::max(0.0, options_.part_energies_from_s);
   std::string status = "completed";
   try {
     while (true) {
@@ -377,6 +448,11 @@ std::string HybridCase::run(double end_time_s, double output_interval_s, const R
       if (t >= next_output - 1e-12 || last) {
         while (next_output <= t + 1e-12) next_output += output_interval_s;
         if (record) record(*this, t);
+        if (pe_writer_ && !(pe_dt > 0)) writePartEnergies();
+      }
+      if (pe_writer_ && pe_dt > 0 && (steps_ == 0 || t >= next_pe - 1e-12 || last)) {
+        while (next_pe <= t + 1e-12) next_pe += pe_dt;
+        writePartEnergies();
       }
       if (!std::isfinite(bodyMomentum().squaredNorm()) || !std::isfinite(obstacleForce(0).squaredNorm())) {
         status = "failed: non-finite state at t = " + fixed6(t) + " s";
@@ -390,7 +466,10 @@ std::string HybridCase::run(double end_time_s, double output_interval_s, const R
     throw;
   } catch (const std::exception& e) {
     status = "failed after t = " + fixed6(time()) + " s: " + e.what();
+    // The last state before the failure (the step that threw left the State as it was).
+    if (pe_writer_) writePartEnergies();
   }
+  if (pe_writer_) pe_writer_->flush();
   return status;
 }
 
@@ -529,6 +608,182 @@ Json HybridCase::bodyReport() const {
           {"segment_masses", masses},
           {"obstacles", obst},
           {"warnings", warnings}};
+}
+
+void HybridCase::partEnergies(PartEnergies& out) const {
+  const fe::State& st = sim().feState();
+  const fe::Mesh& m = *mesh_;
+  const std::size_t np = m.parts.size();
+  out.t = st.time;
+  out.kinetic.assign(np, 0.0);
+  out.internal.assign(np, 0.0);
+  out.hourglass.assign(np, 0.0);
+  out.damping.assign(np, 0.0);
+  out.max_speed.assign(np, 0.0);
+  out.max_speed_node.assign(np, -1);
+  out.unassigned_kinetic = 0.0;
+  // v̄ⁿ = v^{n+½} − ½ dt_avg aⁿ (= ½(v^{n−½} + v^{n+½})); before the first step v̄ = v⁰.
+  const double h = steps_ > 0 ? 0.5 * last_dt_avg_ : 0.0;
+  const bool rot = !st.w.empty() && !m.rotaryInertia.empty();
+  const std::size_t n = m.X.size() / 3;
+  for (std::size_t i = 0; i < n; ++i) {
+    double ke = 0.0, v2 = 0.0;
+    for (std::size_t d = 0; d < 3; ++d) {
+      const double vb = st.v[3 * i + d] - h * st.a[3 * i + d];
+      ke += 0.5 * m.mass[i] * vb * vb;
+      v2 += vb * vb;
+    }
+    // ω^{n+½} = ω^{n−½} − dt_avg m_int/J: ω̄ = ω^{n+½} + ½ dt_avg m_int/J (a fixed rotation,
+    // ω^{n+½} = 0, is counted with ω̄ = ω^{n+½}: the solver's ½ J |½ω^{n−½}|² is not recoverable).
+    if (rot && m.rotaryInertia[i] > 0)
+      for (std::size_t d = 0; d < 3; ++d) {
+        const double wb = st.w[3 * i + d] + (st.mInt.empty() ? 0.0 : h * st.mInt[3 * i + d] / m.rotaryInertia[i]);
+        ke += 0.5 * m.rotaryInertia[i] * wb * wb;
+      }
+    const int p = node_part_[i];
+    (p >= 0 ? out.kinetic[static_cast<std::size_t>(p)] : out.unassigned_kinetic) += ke;
+    if (p >= 0 && !(v2 <= out.max_speed[static_cast<std::size_t>(p)] * out.max_speed[static_cast<std::size_t>(p)])) {
+      out.max_speed[static_cast<std::size_t>(p)] = std::isfinite(v2) ? std::sqrt(v2) : 1e300;
+      out.max_speed_node[static_cast<std::size_t>(p)] = m.nodeIds[i];
+    }
+  }
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    const fe::BlockState& bs = st.blocks[b];
+    const auto p = static_cast<std::size_t>(m.blocks[b].part);
+    for (int e = 0; e < m.blocks[b].size(); ++e) {
+      if (bs.status[static_cast<std::size_t>(e)] == 1) continue;  // eroded: its energy is in Energies::eroded
+      out.internal[p] += bs.internalEnergy[static_cast<std::size_t>(e)];
+      out.hourglass[p] += bs.hourglassEnergy[static_cast<std::size_t>(e)];
+      out.damping[p] += bs.dampingEnergy[static_cast<std::size_t>(e)];
+    }
+  }
+  const std::size_t nc = st.cavities.size();
+  out.cavity_energy.resize(nc);
+  out.cavity_pressure.resize(nc);
+  out.cavity_volume.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    out.cavity_energy[c] = st.cavities[c].energy;
+    out.cavity_pressure[c] = st.cavities[c].pressure + st.cavities[c].viscousPressure;
+    out.cavity_volume[c] = st.cavities[c].volume;
+  }
+}
+
+void HybridCase::writePartEnergies() {
+  if (!pe_writer_) return;
+  partEnergies(pe_);
+  const fe::Energies& fe = sim().feState().energy;
+  const couplings::CoupledEnergy ce = energy();
+  std::size_t k = 0;
+  pe_row_[k++] = pe_.t;
+  for (std::size_t p = 0; p < pe_.kinetic.size(); ++p) {
+    pe_row_[k++] = pe_.kinetic[p];
+    pe_row_[k++] = pe_.internal[p];
+    pe_row_[k++] = pe_.hourglass[p];
+    pe_row_[k++] = pe_.damping[p];
+  }
+  for (std::size_t p = 0; p < pe_.kinetic.size(); ++p) {
+    pe_row_[k++] = pe_.max_speed[p];
+    pe_row_[k++] = pe_.max_speed_node[p];
+  }
+  pe_row_[k++] = pe_.unassigned_kinetic;
+  for (std::size_t c = 0; c < pe_.cavity_energy.size(); ++c) {
+    pe_row_[k++] = pe_.cavity_energy[c];
+    pe_row_[k++] = pe_.cavity_pressure[c];
+    pe_row_[k++] = pe_.cavity_volume[c];
+  }
+  for (const double v : {fe.kinetic, fe.internal, fe.hourglass, fe.damping, fe.eroded, fe.externalWork,
+                         ce.rigid_kinetic, ce.rigid_potential, ce.external_work - fe.externalWork})
+    pe_row_[k++] = v;
+  for (const auto& r : sim().interfaces()) {
+    pe_row_[k++] = r.work_J;
+    pe_row_[k++] = r.elastic_J;
+    pe_row_[k++] = r.dissipated_J;
+  }
+  for (const double v : {ce.contact, ce.contact_elastic, ce.contact_dissipated, joint_damping_J_, ce.initial,
+                         energyResidual()})
+    pe_row_[k++] = v;
+  pe_writer_->write(pe_row_);
+}
+
+std::vector<ErodedPart> HybridCase::erosionReport() const {
+  const fe::State& st = sim().feState();
+  const fe::Mesh& m = *mesh_;
+  std::vector<ErodedPart> all(m.parts.size());
+  for (std::size_t p = 0; p < m.parts.size(); ++p) {
+    all[p].part = m.parts[p].name;
+    if (p < st.erodedInvertedPerPart.size()) all[p].inverted = st.erodedInvertedPerPart[p];
+  }
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    const fe::ElementBlock& blk = m.blocks[b];
+    const fe::BlockState& bs = st.blocks[b];
+    ErodedPart& ep = all[static_cast<std::size_t>(blk.part)];
+    const fe::Part& part = m.parts[static_cast<std::size_t>(blk.part)];
+    // Element volume factor: solids V₀; beams L₀ × A; shells A₀ × t; discrete elements: no mass.
+    double rho = fe::densityOf(m.materials[static_cast<std::size_t>(part.material)]), per_ref = 1.0;
+    if (blk.type == fe::ElementType::kBeam2)
+      per_ref = part.section >= 0 ? m.beamSections[static_cast<std::size_t>(part.section)].area : 0.0;
+    else if (blk.type == fe::ElementType::kShell4)
+      per_ref = part.section >= 0 ? m.shellSections[static_cast<std::size_t>(part.section)].thickness : 0.0;
+    else if (blk.type == fe::ElementType::kDiscrete)
+      per_ref = 0.0;
+    rho *= per_ref;
+    for (int e = 0; e < blk.size(); ++e) {
+      const auto ee = static_cast<std::size_t>(e);
+      if (bs.status[ee] != 1) continue;
+      ++ep.elements;
+      ep.mass_kg += rho * blk.refVolume[ee];
+      ep.energy_J += bs.internalEnergy[ee] + bs.hourglassEnergy[ee];
+    }
+  }
+  std::vector<ErodedPart> out;
+  for (auto& ep : all)
+    if (ep.elements > 0 || ep.inverted > 0) out.push_back(std::move(ep));
+  return out;
+}
+
+Json HybridCase::erosionJson() const {
+  const std::vector<ErodedPart> parts = erosionReport();
+  Json jp = Json::array();
+  int n = 0, inv = 0;
+  double mass = 0, energy_J = 0;
+  for (const auto& p : parts) {
+    jp.push_back({{"part", p.part}, {"elements", p.elements}, {"inverted", p.inverted}, {"mass_kg", p.mass_kg},
+                  {"energy_J", p.energy_J}});
+    n += p.elements;
+    inv += p.inverted;
+    mass += p.mass_kg;
+    energy_J += p.energy_J;
+  }
+  Json listed = Json::array();
+  for (const auto& s : options_.erode_inverted_parts) listed.push_back(s);
+  return {{"elements", n},
+          {"inverted", inv},
+          {"mass_kg", mass},
+          {"energy_J", energy_J},
+          {"parts", jp},
+          {"erode_inverted_parts", listed},
+          {"definition",
+           "elements eroded (status eroded) per FE part, any cause (inversion in a part of erode_inverted_parts, or "
+           "material failure, e.g. rib fracture); inverted = of which eroded because they inverted; mass_kg = "
+           "density x reference volume of the eroded elements (their nodal masses stay on the nodes); energy_J = "
+           "internal + hourglass energy they held (fe::Energies::eroded)"}};
+}
+
+std::string HybridCase::erosionNote(const std::string& what) const {
+  int inv = 0;
+  double mass = 0;
+  std::string names;
+  for (const auto& p : erosionReport()) {
+    if (p.inverted == 0) continue;
+    inv += p.inverted;
+    names += (names.empty() ? "" : ", ") + p.part + " " + std::to_string(p.inverted);
+  }
+  if (inv == 0) return "";
+  for (const auto& p : erosionReport())
+    if (p.inverted > 0) mass += p.mass_kg;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " with erosion (%d inverted elements, %.1f g, parts ", inv, 1e3 * mass);
+  return what + buf + names + ")";
 }
 
 }  // namespace costa::cases

@@ -51,6 +51,7 @@
 #include "models/body/hybrid_body.h"
 #include "rigid/contact/contact_model.h"
 #include "src/core/json_file.h"
+#include "src/core/time_history.h"
 
 namespace costa::cases {
 
@@ -60,6 +61,48 @@ struct HybridCaseOptions {
   models::BodyOptions body;
   std::string out_dir;  ///< the run folder; the body's skeleton URDF goes to out_dir/body
   couplings::CouplingOptions coupling;  ///< clear_external_forces is forced false
+  /// Write out_dir/part_energies.csv (PartEnergies, one row at every `record` of run()).
+  bool part_energies = true;
+  /// > 0: part_energies.csv rows every this [s] (from part_energies_from_s on) instead of at the
+  /// records; to find a jump: a fine interval over a short window.
+  double part_energies_interval_s = 0;
+  double part_energies_from_s = 0;  ///< [s] no rows before (except t = 0)
+  /// > 0: the FE solver's time-step safety factor (fe::SolverOptions::dtSafety, LS-DYNA TSSFAC)
+  /// instead of the body's; for diagnosing step-size instabilities (penalty ties on nodes whose
+  /// step a fluid cavity already controls).
+  double dt_safety = 0;
+  /// FE part names (Mesh::parts) whose INVERTED elements erode instead of stopping the run
+  /// (fe::SolverOptions::erodeInvertedParts; the key erode_inverted_parts of HybridBodyKeys).
+  /// Empty (default): none. An unknown name is an InputError naming the key and listing the parts.
+  std::vector<std::string> erode_inverted_parts;
+};
+
+/// Energies of the FE parts, the fluid cavities and the coupling interfaces at one instant
+/// (HybridCase::partEnergies, written to part_energies.csv). Every FE node belongs to ONE part
+/// (the lowest part index among the blocks that use it; nodes of no element: `unassigned`), so
+///   Σ_p kinetic[p] + unassigned_kinetic      = fe::Energies::kinetic,
+///   Σ_p internal[p] + Σ_c cavity_energy[c]   = fe::Energies::internal,
+///   Σ_p hourglass[p]                         = fe::Energies::hourglass,
+///   Σ_p damping[p] + cavity viscous work     = fe::Energies::damping
+/// (to round-off). Kinetic: ½ m |v̄ⁿ|² with v̄ⁿ = ½(v^{n−½} + v^{n+½}) as the solver counts it
+/// (v^{n−½} = v^{n+½} − dt_avg aⁿ from the last step), + ½ J |ω̄|² of nodes with rotary inertia.
+/// Internal / hourglass / damping: the per-element sums of the live elements (fe::BlockState).
+struct PartEnergies {
+  double t = 0;                                    ///< [s]
+  std::vector<double> kinetic, internal, hourglass, damping;  ///< per Mesh part [J]
+  std::vector<double> max_speed;   ///< per part: max |v̄| over its nodes [m/s] (diagnosis)
+  std::vector<int> max_speed_node; ///< that node (user id; −1 none)
+  double unassigned_kinetic = 0;                   ///< nodes in no element [J]
+  std::vector<double> cavity_energy, cavity_pressure, cavity_volume;  ///< per fluid cavity [J, Pa, m³]
+};
+
+/// What erosion of inverted elements removed, per part (HybridCase::erosionReport).
+struct ErodedPart {
+  std::string part;
+  int elements = 0;         ///< eroded elements (any cause: inversion or material failure)
+  int inverted = 0;         ///< of which eroded because they inverted
+  double mass_kg = 0;       ///< ρ V₀ (beams ρ A L₀, shells ρ t A₀) of the eroded elements (their nodal masses stay) [kg]
+  double energy_J = 0;      ///< internal + hourglass energy they held when eroded [J]
 };
 
 /// The body options a case spec gives the hybrid body: the fields every hybrid case spec
@@ -77,6 +120,22 @@ models::BodyOptions hybridBodyOptions(const CaseSpec& spec, const std::string& p
   bo.threads = spec.threads;
   applyHybridBodyKeys(spec, bo);  // the spec is a HybridBodyKeys
   return bo;
+}
+
+/// The comma-separated list of HybridBodyKeys::erode_inverted_parts as names (blanks trimmed,
+/// empty items dropped).
+std::vector<std::string> erodeInvertedPartList(const std::string& comma_list);
+
+/// hybridBodyOptions plus the case-level keys of HybridBodyKeys (erode_inverted_parts) and the
+/// run folder: what every hybrid case passes to HybridCase.
+template <class CaseSpec>
+HybridCaseOptions hybridCaseOptions(const CaseSpec& spec, const std::string& posture, const std::string& postures_file,
+                                    const std::string& out_dir) {
+  HybridCaseOptions o;
+  o.body = hybridBodyOptions(spec, posture, postures_file);
+  o.out_dir = out_dir;
+  o.erode_inverted_parts = erodeInvertedPartList(spec.erode_inverted_parts);
+  return o;
 }
 
 /// A rigid obstacle of a case.
@@ -213,6 +272,19 @@ public:
   double energyResidual() const { return energy().springBalanceError() + joint_damping_J_; }
   /// summary.json pieces: per-segment masses (hybrid, FE, core), FE node count, obstacles.
   Json bodyReport() const;
+  /// Per-part energies now (see PartEnergies); `out` keeps its capacity (no allocation after
+  /// the first call). After start().
+  void partEnergies(PartEnergies& out) const;
+  /// Appends the current instant to part_energies.csv (run() calls it at every record).
+  void writePartEnergies();
+  /// Parts with eroded elements (any cause), in part order. After start().
+  std::vector<ErodedPart> erosionReport() const;
+  /// summary.json "erosion": {"elements", "inverted", "mass_kg", "energy_J", "parts": [...],
+  /// "erode_inverted_parts": [...]}.
+  Json erosionJson() const;
+  /// "" when nothing eroded, else "completed with erosion (N elements, X g, parts a, b)" with
+  /// `what` in place of "completed" (e.g. the run status).
+  std::string erosionNote(const std::string& what) const;
 
 private:
   struct SegmentSet {
@@ -244,6 +316,12 @@ private:
   rigid::contact::ContactEvaluation ev_;
   std::unique_ptr<rigid::contact::ContactTotals> totals_;
   std::vector<rigid::contact::BodyState> states_;
+  // Per-part energies: node → part (−1: none), the last step's dt_avg, the CSV and its row.
+  std::vector<int> node_part_;
+  double last_dt_avg_ = 0;
+  mutable PartEnergies pe_;
+  std::unique_ptr<TimeHistoryWriter> pe_writer_;
+  std::vector<double> pe_row_;
 };
 
 }  // namespace costa::cases

@@ -53,6 +53,13 @@ void readSledSettings(Settings& s, SledSpec& spec) {
   spec.fe_contact_damping_ratio = s.number("fe_contact_damping_ratio", spec.fe_contact_damping_ratio);
   readHybridBodyKeys(s, spec);  // the HybridBodyKeys (cases/harness/body_keys.h)
   spec.contour_interval_s = s.number("contour_interval_s", spec.contour_interval_s);
+  spec.part_energies_interval_s = s.number("part_energies_interval_s", spec.part_energies_interval_s);
+  spec.part_energies_from_s = s.number("part_energies_from_s", spec.part_energies_from_s);
+  spec.fe_dt_safety = s.number("fe_dt_safety", spec.fe_dt_safety);
+  if (!(spec.fe_dt_safety >= 0.0 && spec.fe_dt_safety <= 1.0))
+    throw InputError("--set fe_dt_safety: expected 0 (the body's) or a factor in (0, 1]");
+  if (!(spec.part_energies_interval_s >= 0.0) || !(spec.part_energies_from_s >= 0.0))
+    throw InputError("--set part_energies_interval_s / part_energies_from_s: expected >= 0 s");
   spec.thesis_results_file = s.text("thesis_results_file", spec.thesis_results_file);
   if (!(spec.contour_interval_s > 0.0)) throw InputError("--set contour_interval_s: expected > 0 s");
   auto positive = [](double x, const char* key) {
@@ -251,9 +258,10 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   const auto regions = readContactCurves(curves_file, spec.stiffness_scale, spec.damping_scale);
   const auto wall = readWall(wall_file);
 
-  HybridCaseOptions ho;
-  ho.body = hybridBodyOptions(spec, spec.posture, postures_file);
-  ho.out_dir = spec.out_dir;
+  HybridCaseOptions ho = hybridCaseOptions(spec, spec.posture, postures_file, spec.out_dir);
+  ho.part_energies_interval_s = spec.part_energies_interval_s;
+  ho.part_energies_from_s = spec.part_energies_from_s;
+  ho.dt_safety = spec.fe_dt_safety;
   const Json thesis_results = sledThesisResults(thesis_file, spec.wall, spec.speed_m_per_s);  // bad file: before the build
   HybridCase hc(ho);
 
@@ -475,6 +483,17 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   });
   history.flush();
   progress.finish(hc.time(), status);
+  // Erosion (HybridBodyKeys::erode_inverted_parts; rib fractures erode too): said loudly.
+  summary["erosion"] = hc.erosionJson();
+  summary["part_energies_file"] = "part_energies.csv (per FE part kinetic/internal/hourglass/damping, per fluid "
+                                  "cavity, per interface; cases/harness/hybrid_case.h PartEnergies)";
+  {
+    const std::string note = hc.erosionNote(status == "completed" ? "completed" : "stopped");
+    if (!note.empty()) {
+      summary["erosion_note"] = note;
+      std::fprintf(stderr, "sled (hybrid): %s\n", note.c_str());
+    }
+  }
   // Sensors and the thesis's results, also for a run that stopped (up to the time reached).
   summary["thesis_results"] = thesis_results;
   summary["thesis_results_file"] = thesis_file;

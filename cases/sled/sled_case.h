@@ -54,6 +54,11 @@ struct SledSpec : HybridBodyKeys {
   // organs, cavity, organ_wall_fit, organ_contact, shoulder_fe_bones, organ_heart_*, organ_glue_max_gap_m:
   // the HybridBodyKeys base (cases/harness/body_keys.h).
   double contour_interval_s = 0.01;    ///< chest band contours stored every this [s]
+  /// part_energies.csv (hybrid body; cases/harness/hybrid_case.h PartEnergies): 0 = a row at
+  /// every history row; > 0 = every this [s] from part_energies_from_s on (to locate a jump).
+  double part_energies_interval_s = 0;
+  double part_energies_from_s = 0;
+  double fe_dt_safety = 0;  ///< > 0: the FE step safety factor (TSSFAC) instead of the body's 0.9 (diagnosis)
   std::string thesis_results_file;     ///< default cases/sled/thesis_results.csv (Tables 5.3-5.5, 5.7, 5.8)
 };
 

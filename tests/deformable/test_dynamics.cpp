@@ -223,6 +223,78 @@ TEST(Failure, InvertedElementStopsOrErodes) {
   }
 }
 
+// Part-restricted erosion (SolverOptions::erodeInvertedParts; LS-DYNA *CONTROL_TIMESTEP ERODE
+// limited to parts): two separate one-hex parts A and B, A crushed at 2000 m/s until it inverts.
+// With A listed its element erodes (counted for A in State::erodedInvertedPerPart, energy to
+// "eroded") and the run goes on; with only B listed the inversion of A's element stops the run
+// with the SimulationError naming time, part and element; a part index out of range is an
+// InputError.
+TEST(Failure, PartRestrictedErosionOfInvertedElements) {
+  // As the one-part test above (ρ 1000 kg/m³, E 1 MPa, no bulk viscosity), two parts.
+  struct {
+    Mesh mesh;
+    int A = 0, B = 1;
+    StructuredBlock ga;
+  } tb;
+  {
+    MeshBuilder b;
+    const int mat = b.addMaterial("soft", test::elastic(1000, 1e6, 0.3));
+    for (const char* name : {"A", "B"}) {
+      Part p = test_mesh::part(name, mat, ElementType::kHex8OnePoint);
+      p.bulkViscosityLinear = p.bulkViscosityQuadratic = 0.0;
+      (std::string(name) == "A" ? tb.A : tb.B) = b.addPart(p);
+    }
+    tb.ga = addBoxMesh(b, tb.A, ElementType::kHex8OnePoint, {0, 0, 0}, {0.01, 0.01, 0.01}, 1, 1, 1);
+    addBoxMesh(b, tb.B, ElementType::kHex8OnePoint, {0.05, 0, 0}, {0.01, 0.01, 0.01}, 1, 1, 1);
+    tb.mesh = b.build();
+  }
+  LoadCase lc;
+  for (int j = 0; j <= 1; ++j)
+    for (int i = 0; i <= 1; ++i) {
+      lc.fixed.push_back({tb.ga.at(i, j, 0), -1});
+      lc.initialVelocity.push_back({tb.ga.at(i, j, 1), {0, 0, -2000.0}});
+    }
+  {
+    SolverOptions opt;
+    opt.erodeInvertedParts = {tb.A};
+    opt.dtMax = 1e-7;
+    ExplicitSolver solver(tb.mesh, lc, opt);
+    State s = solver.initialState();
+    for (int n = 0; n < 20000 && s.erodedCount == 0; ++n) solver.step(s);
+    ASSERT_EQ(s.erodedCount, 1);
+    EXPECT_EQ(s.erodedInvertedPerPart[tb.A], 1);
+    EXPECT_EQ(s.erodedInvertedPerPart[tb.B], 0);
+    EXPECT_EQ(s.blocks[0].status[0], 1);
+    EXPECT_EQ(s.blocks[1].status[0], 0);
+    EXPECT_GT(s.energy.eroded, 0.0);
+    const double t_eroded = s.time;
+    for (int n = 0; n < 50; ++n) solver.step(s);  // the run goes on
+    EXPECT_GT(s.time, t_eroded);
+  }
+  {
+    SolverOptions opt;
+    opt.erodeInvertedParts = {tb.B};  // the other part: A's inversion still stops the run
+    ExplicitSolver solver(tb.mesh, lc, opt);
+    State s = solver.initialState();
+    try {
+      for (int n = 0; n < 20000; ++n) solver.step(s);
+      FAIL() << "no failure detected";
+    } catch (const SimulationError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("t = "), std::string::npos) << what;
+      EXPECT_NE(what.find("part 'A' element 1"), std::string::npos) << what;
+      EXPECT_NE(what.find("volume non-positive"), std::string::npos) << what;
+      EXPECT_NE(what.find("erodeInvertedParts"), std::string::npos) << what;
+    }
+    EXPECT_EQ(s.erodedCount, 0);
+  }
+  {
+    SolverOptions opt;
+    opt.erodeInvertedParts = {2};
+    EXPECT_THROW(ExplicitSolver(tb.mesh, lc, opt), InputError);
+  }
+}
+
 // A bar of the rib material (elastic, failure at σ₁ ≥ SIGF) pulled at one end: once the stress
 // reaches SIGF the element erodes (counted), its strain energy moves to "eroded", and the
 // energy balance still closes.
