@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cases/harness/rigid_loop.h"
 #include "cases/harness/run_summary.h"
 #include "cases/harness/skeleton_contact.h"
 #include "cases/harness/table.h"
@@ -42,30 +43,6 @@ std::string fixed(double x, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, x);
   return buf;
-}
-
-// Contact-curve region of each GEBOD segment (as the sled and pendulum, README "Sled case").
-std::string regionOf(const std::string& segment) {
-  if (segment == "upper_torso") return "thorax";
-  if (segment == "middle_torso") return "abdomen";
-  if (segment == "lower_torso") return "pelvis";
-  if (segment == "head" || segment == "neck") return "head";
-  if (segment.find("arm") != std::string::npos) return "arm";
-  return "leg";
-}
-
-double extentAlong(const rigid::Skeleton& s, int i, const Vec3& d) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  return d.dot(rc::supportPoint(e, d));
-}
-
-double overlap(const rigid::Skeleton& s, int i, const rc::ObstacleShape& shape, const Mat33& R, const Vec3& p) {
-  const rigid::Pose E = s.ellipsoidPose(i);
-  const rc::EllipsoidPose e{E.p_GB, E.R_GB, s.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-  const rc::ContactGeometry g =
-      rc::contactEllipsoidCylinder(e, rc::CylinderPose{p, R, shape.radius_m, shape.half_length_m});
-  return g.touching ? g.depth_m : 0.0;
 }
 
 Json thesisResultsJson(const std::string& thesis_file, const std::string& condition) {
@@ -234,30 +211,10 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
   R_p.col(0) = Vec3::UnitZ().cross(d);
   const double h = shape.half_length_m;
   auto centreAt = [&](double s) { return Vec3(p_T - d * (s + h)); };  // face centre at p_T − s·d
-  auto maxOverlap = [&](double s, int* which) {
-    double best = 0.0;
-    for (int i = 0; i < n_body; ++i) {
-      const double o = overlap(skel, i, shape, R_p, centreAt(s));
-      if (o > best) {
-        best = o;
-        if (which) *which = i;
-      }
-    }
-    return best;
-  };
-  double s_lo = -0.05, s_hi = 2.0;
-  if (!(maxOverlap(s_lo, nullptr) > 0))
-    throw InputError(conditions_file + ": condition " + cond.name + ": the aim line through " + cond.target_segment +
-                     " misses the body (check target_segment/target_dz_mm)");
-  if (maxOverlap(s_hi, nullptr) > 0)
-    throw InputError(conditions_file + ": condition " + cond.name + ": the body reaches 2 m out along the aim line");
-  for (int it = 0; it < 60; ++it) {  // bisect for the first touch
-    const double mid = 0.5 * (s_lo + s_hi);
-    (maxOverlap(mid, nullptr) > 0 ? s_lo : s_hi) = mid;
-  }
-  int first_segment = -1;
-  maxOverlap(s_lo, &first_segment);
-  const double s0 = s_hi + spec.gap_m;
+  const AimTouch touch = firstTouchAlongAim(skel, n_body, shape, R_p, p_T, d, h,
+                                              conditions_file + ": condition " + cond.name, cond.target_segment);
+  const int first_segment = touch.segment;
+  const double s0 = touch.distance_m + spec.gap_m;
   skel.setFreeBodyPose(k_proj, rigid::Pose{R_p, centreAt(s0)});
   skel.setFreeBodyVelocity(k_proj, rigid::Velocity{Vec3::Zero(), speed * d});
 
@@ -284,18 +241,10 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
   std::map<std::string, int> law_of;
   for (int i = 0; i < n_body; ++i) {
     const std::string& seg = skel.segments()[static_cast<std::size_t>(i)].name;
-    const std::string region = seg == cond.target_segment ? cond.region : regionOf(seg);
+    const std::string region = seg == cond.target_segment ? cond.region : gebodContactRegion(seg);
     if (!law_of.count(region)) {
-      const RegionLaw& r = regions.at(region);
-      rc::ContactLaw law;
-      law.force_N_vs_penetration_m = r.curve;
-      law.damping_Ns_per_m = r.damping_Ns_per_m;
-      law.damping_ramp_m = r.damping_ramp_m;
-      law.mu_static = law.mu_dynamic = spec.projectile_friction;
-      law.stribeck_velocity_m_per_s = 0.1;
-      law.regularisation_velocity_m_per_s = 0.01;
       law_of[region] = static_cast<int>(model.laws.size());
-      model.laws.push_back(law);
+      model.laws.push_back(regionContactLaw(regions.at(region), spec.projectile_friction));
     }
     model.pair_law[{i, j_p}] = law_of[region];
   }
@@ -305,22 +254,14 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
   std::vector<rc::BodyState> bodies(static_cast<std::size_t>(skel.segmentCount()));
   const double m_p = cond.mass_kg;
   auto evaluateContact = [&]() {
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const rigid::Pose X = skel.pose(static_cast<int>(i));
-      const rigid::Velocity V = skel.velocity(static_cast<int>(i));
-      bodies[i] = {X.R_GB, X.p_GB, V.w_GB, V.v_GB};
-    }
+    fillBodyStates(skel, bodies);
     const auto& bp = bodies[static_cast<std::size_t>(k_proj)];
     contact.setObstacleState(j_p, bp.R_GB, bp.p_GB, bp.w_GB, bp.v_GB);
     contact.evaluate(skel.time(), bodies, ev);
   };
 
   // ---- 5. reference quantities --------------------------------------------------------------
-  auto bodyMomentum = [&]() {
-    Vec3 p = Vec3::Zero();
-    for (int i = 0; i < n_body; ++i) p += skel.segments()[static_cast<std::size_t>(i)].mass_kg * skel.comVelocity(i);
-    return p;
-  };
+  auto bodyMomentum = [&]() { return bodyLinearMomentum(skel, n_body); };
   const double body_mass = skel.totalMass() - m_p;
   const int k_neck = skel.segmentIndex("neck");  // its origin: the lower-neck joint, the T1 proxy
   auto faceCentre = [&]() {
@@ -396,23 +337,14 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
 
   // ---- 7. the time loop (symplectic Euler, forces held over the step) -------------------------
   const double dt = spec.dt_s;
-  const long n_steps = static_cast<long>(std::ceil(spec.end_time_s / dt - 1e-9));
-  const long output_every = std::max(1L, static_cast<long>(std::llround(spec.output_interval_s / dt)));
-  const long summary_every = std::max(1L, static_cast<long>(std::llround(0.005 / dt)));
-  const long vtk_every = spec.vtk_interval_s > 0 ? std::max(1L, static_cast<long>(std::llround(spec.vtk_interval_s / dt))) : 0;
-  std::unique_ptr<VtkFrames> vtk;
-  std::vector<rc::EllipsoidPose> vtk_ellipsoids(static_cast<std::size_t>(skel.segmentCount()));
-  if (vtk_every > 0) {
-    vtk = std::make_unique<VtkFrames>(spec.out_dir);
-    vtk->writeObstacles(model);
-  }
+  const StepSchedule schedule =
+      StepSchedule::make(dt, spec.end_time_s, spec.output_interval_s, 0.005, spec.vtk_interval_s);
+  const long n_steps = schedule.steps;
+  std::unique_ptr<EllipsoidAnimation> vtk;
+  if (schedule.vtk_every > 0) vtk = std::make_unique<EllipsoidAnimation>(spec.out_dir, model, skel.segmentCount());
   Progress progress("ballistic " + cond.name, spec.end_time_s, spec.progress);
-  const auto& joints = skel.joints();
-  const auto& curves = skel.jointCurves();
   double joint_damping_J = 0.0, t_contact = -1.0, t_contact_end = -1.0, peak_F = 0.0;
-  analysis::Series force_t{{}, {}, "impact_force", "N"}, defl_t{{}, {}, "deflection", "m"};
-  analysis::Series ma_t{{}, {}, "projectile_force_ma", "N"}, disp_t{{}, {}, "projectile_displacement", "m"};
-  analysis::Series t1_t{{}, {}, "projectile_T1_deflection", "m"};
+  ImpactTraces traces("projectile");
   Vec3 v_prev = skel.velocity(k_proj).v_GB;
   std::string status = "completed";
   long n = 0;
@@ -445,7 +377,7 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
       // only "sternum to spine" measure: contact penetration plus segment motion) [m].
       const double deflection = disp - (skel.ellipsoidPose(k_target).p_GB - target0).dot(d);
       const double t1_defl = t1_dist0 - (face - skel.pose(k_neck).p_GB).norm();
-      if (n % output_every == 0 || n == n_steps) {
+      if (schedule.isOutputStep(n)) {
         std::size_t k = 0;
         row[k++] = t;
         row[k++] = F_d;
@@ -459,52 +391,28 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
         row[k++] = m_p * v_p.dot(d);
         row[k++] = bodyMomentum().dot(d);
         row[k++] = skel.energy().kinetic;
-        int count = 0;
-        double deepest = 0.0;
-        for (const auto& c : ev.contacts)
-          if (c.obstacle == j_p) {
-            ++count;
-            deepest = std::max(deepest, c.depth_m);
-          }
-        row[k++] = count;
-        row[k++] = deepest;
+        const ObstacleContacts on_projectile = obstacleContacts(ev, j_p);
+        row[k++] = on_projectile.count;
+        row[k++] = on_projectile.deepest_m;
         for (const char* seg : {"head", "upper_torso", "middle_torso"}) {
           const Vec3 x = skel.comLocation(skel.segmentIndex(seg));
           for (int q = 0; q < 3; ++q) row[k++] = x[q];
         }
         history.write(row);
-        force_t.t.push_back(t);
-        force_t.y.push_back(F_d);
-        ma_t.t.push_back(t);
-        ma_t.y.push_back(F_ma);
-        defl_t.t.push_back(t);
-        defl_t.y.push_back(deflection);
-        disp_t.t.push_back(t);
-        disp_t.y.push_back(disp);
-        t1_t.t.push_back(t);
-        t1_t.y.push_back(t1_defl);
+        traces.push(t, F_d, F_ma, deflection, disp, t1_defl);
       }
-      if (vtk && (n % vtk_every == 0 || n == n_steps)) {
-        for (int i = 0; i < skel.segmentCount(); ++i) {
-          const rigid::Pose E = skel.ellipsoidPose(i);
-          vtk_ellipsoids[static_cast<std::size_t>(i)] = {E.p_GB, E.R_GB, skel.segments()[static_cast<std::size_t>(i)].semi_axes_m};
-        }
-        vtk->writeFrame(t, vtk_ellipsoids);
-      }
+      if (vtk && schedule.isVtkStep(n)) vtk->write(t, skel);
       if (!std::isfinite(skel.linearMomentum().squaredNorm()) || !std::isfinite(F_d)) {
         status = "failed: non-finite state at t = " + fixed(t, 7) + " s";
         break;
       }
       if (n == n_steps) break;
       totals.accumulate(ev, dt);
-      for (std::size_t k = 0; k < joints.size(); ++k) {
-        const std::vector<double> qd = skel.jointRates(static_cast<int>(k));
-        for (const double w : qd) joint_damping_J -= rigid::jointDampingTorque(joints[k], curves, w) * w * dt;
-      }
+      addJointDampingWork(skel, dt, joint_damping_J);
       v_prev = v_p;
       skel.step(dt);
       progress.update(skel.time());
-      if ((n + 1) % summary_every == 0) writeSummary("running", skel.time(), n + 1);
+      if ((n + 1) % schedule.summary_every == 0) writeSummary("running", skel.time(), n + 1);
     }
   } catch (const InputError&) {
     throw;
@@ -555,18 +463,18 @@ BallisticResult runBallistic(const BallisticSpec& spec, const std::map<std::stri
     const analysis::Peak p = analysis::peakMax(s);
     responses[s.name] = {{"peak", p.value}, {"time_s", p.time}, {"unit", unit}};
   };
-  addPeak(force_t, "N");
-  addPeak(ma_t, "N");
-  addPeak(defl_t, "m");
-  addPeak(disp_t, "m");
-  addPeak(t1_t, "m");
+  addPeak(traces.force, "N");
+  addPeak(traces.ma, "N");
+  addPeak(traces.deflection, "m");
+  addPeak(traces.displacement, "m");
+  addPeak(traces.t1, "m");
   responses["impulse"] = {{"peak", impulse}, {"time_s", skel.time()}, {"unit", "N*s"}};
   {
-    analysis::Series c = analysis::compression(defl_t, depth0);
+    analysis::Series c = analysis::compression(traces.deflection, depth0);
     c.name = "compression";
     addPeak(c, "1");
     try {
-      analysis::Series vc = analysis::viscousCriterion(defl_t, depth0);
+      analysis::Series vc = analysis::viscousCriterion(traces.deflection, depth0);
       vc.name = "vc";
       addPeak(vc, "m/s");
     } catch (const std::exception& e) {
