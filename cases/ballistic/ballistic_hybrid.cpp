@@ -96,9 +96,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
                      files.contact_curves);
 
   // ---- 1. the body -----------------------------------------------------------------------
-  HybridCaseOptions ho;
-  ho.body = hybridBodyOptions(spec, posture, files.postures);
-  ho.out_dir = spec.out_dir;
+  const HybridCaseOptions ho = hybridCaseOptions(spec, posture, files.postures, spec.out_dir);
   HybridCase hc(ho);
   const bool fe_thorax = spec.deformable.count("thorax") > 0;
 
@@ -475,6 +473,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
       hc.run(spec.end_time_s, spec.output_interval_s, record, perStep, [&](double t) { progress.update(t); });
   history.flush();
   progress.finish(hc.time(), status);
+  hc.addErosionSummary(summary, status, "ballistic (hybrid)");  // erode_inverted_parts: said loudly
 
   // ---- 7. summary ----------------------------------------------------------------------------
   const double impulse = -hc.obstacleImpulse(j_p).dot(d);

@@ -769,6 +769,16 @@ Json HybridCase::erosionJson() const {
            "internal + hourglass energy they held (fe::Energies::eroded)"}};
 }
 
+void HybridCase::addErosionSummary(Json& summary, const std::string& status, const std::string& who) const {
+  summary["erosion"] = erosionJson();
+  summary["part_energies_file"] = "part_energies.csv (per FE part kinetic/internal/hourglass/damping, per fluid "
+                                  "cavity, per interface; cases/harness/hybrid_case.h PartEnergies)";
+  const std::string note = erosionNote(status == "completed" ? "completed" : "stopped");
+  if (note.empty()) return;
+  summary["erosion_note"] = note;
+  std::fprintf(stderr, "%s: %s\n", who.c_str(), note.c_str());
+}
+
 std::string HybridCase::erosionNote(const std::string& what) const {
   int inv = 0;
   double mass = 0;

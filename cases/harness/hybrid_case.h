@@ -285,6 +285,10 @@ public:
   /// "" when nothing eroded, else "completed with erosion (N elements, X g, parts a, b)" with
   /// `what` in place of "completed" (e.g. the run status).
   std::string erosionNote(const std::string& what) const;
+  /// Writes summary["erosion"] (erosionJson), summary["part_energies_file"] and, when anything
+  /// eroded, summary["erosion_note"] (erosionNote of "completed" or "stopped" by `status`),
+  /// which it also prints on stderr after `who` ("sled (hybrid)"): a run that eroded says so.
+  void addErosionSummary(Json& summary, const std::string& status, const std::string& who) const;
 
 private:
   struct SegmentSet {

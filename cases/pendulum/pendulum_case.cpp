@@ -566,10 +566,9 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
                             " -> none: the body is suspended (no table on the hybrid body yet); the seat friction "
                             "that resists the pelvis sliding is missing");
   std::filesystem::create_directories(spec.out_dir);
-  HybridCaseOptions ho;
-  ho.body = hybridBodyOptions(spec, posture, postures_file);
+  // The body's skeleton URDF goes to out_dir/body; erode_inverted_parts reaches the solver.
+  const HybridCaseOptions ho = hybridCaseOptions(spec, posture, postures_file, spec.out_dir);
   const models::BodyOptions& bo = ho.body;
-  ho.out_dir = spec.out_dir;  // the body's skeleton URDF goes to out_dir/body
   HybridCase hc(ho);
   const rigid::Skeleton& skel0 = hc.skeleton();
   const int n_body = skel0.segmentCount();
@@ -887,6 +886,7 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
   const long n = hc.steps();
   history.flush();
   progress.finish(hc.time(), status);
+  hc.addErosionSummary(summary, status, "pendulum (hybrid)");  // erode_inverted_parts: said loudly
   const couplings::CoupledEnergy e = hc.energy();
   summary["impulse_Ns"] = -hc.obstacleImpulse(k_obs).dot(d);
   summary["momentum_change_Ns"] = p_imp0 - m_imp * skel.velocity(k_imp).v_GB.dot(d);

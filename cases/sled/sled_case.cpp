@@ -484,16 +484,7 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   history.flush();
   progress.finish(hc.time(), status);
   // Erosion (HybridBodyKeys::erode_inverted_parts; rib fractures erode too): said loudly.
-  summary["erosion"] = hc.erosionJson();
-  summary["part_energies_file"] = "part_energies.csv (per FE part kinetic/internal/hourglass/damping, per fluid "
-                                  "cavity, per interface; cases/harness/hybrid_case.h PartEnergies)";
-  {
-    const std::string note = hc.erosionNote(status == "completed" ? "completed" : "stopped");
-    if (!note.empty()) {
-      summary["erosion_note"] = note;
-      std::fprintf(stderr, "sled (hybrid): %s\n", note.c_str());
-    }
-  }
+  hc.addErosionSummary(summary, status, "sled (hybrid)");
   // Sensors and the thesis's results, also for a run that stopped (up to the time reached).
   summary["thesis_results"] = thesis_results;
   summary["thesis_results_file"] = thesis_file;

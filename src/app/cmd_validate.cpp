@@ -166,6 +166,9 @@ std::vector<Row> rowsOf(const ValidationRun& run) {
   base.case_label = run.family + " " + run.variant + " " + speedText(run.speed_m_per_s) + " m/s";
   base.status = run.record.status;
   base.reason = run.record.reason;
+  // A completed run that eroded inverted elements (erode_inverted_parts) says so in its row.
+  if (s.is_object() && s.contains("erosion_note") && s["erosion_note"].is_string() && base.reason.empty())
+    base.reason = s["erosion_note"].get<std::string>();
   base.wall_time_s = run.record.wall_time_s;
   if (s.is_object() && s.contains("energy") && s["energy"].contains("error_fraction") &&
       s["energy"]["error_fraction"].is_number())
@@ -523,6 +526,7 @@ int runValidateCommand(int argc, char** argv) {
     for (const Row& r : rows) {
       std::string rating = r.rating;
       if (r.status != "completed") rating = "**" + r.status + "**: " + r.reason;
+      else if (!r.reason.empty()) rating += " — **" + r.reason + "**";
       md << "| " << r.case_label << " | " << r.response << " | " << r.value << " | " << rating << " | " << r.iso << " | "
          << r.ribs_model << " / " << r.ribs_pmhs << " / " << r.ribs_thesis << " | "
          << (std::isfinite(r.energy_error_percent) ? fmt(r.energy_error_percent, 2) + " %" : "–") << " | "

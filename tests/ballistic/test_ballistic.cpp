@@ -183,6 +183,10 @@ TEST(Ballistic, CommandLineExitStatus) {
   EXPECT_EQ(status("--condition bir140-20 --set no_such_key=1 --out " + outDir("cli_key")), 2);
   EXPECT_EQ(status("--condition bir140-20 --deformable no_such_segment --out " + outDir("cli_def")), 2);
   EXPECT_EQ(status("--condition bir140-20 --deformable thorax --set organs=maybe --out " + outDir("cli_org")), 2);
+  // erode_inverted_parts reaches the hybrid run (HybridCaseOptions): an unknown part is refused.
+  EXPECT_EQ(status("--condition bir140-20 --deformable pelvis --end-time 0.0005 --quiet --set "
+                   "erode_inverted_parts=no_such_part --out " + outDir("cli_erode")),
+            2);
   EXPECT_EQ(status("--condition bir40-60 --resolution coarse --end-time 0.002 --quiet --set report=false "
                    "--set vtk_interval_s=0 --out " + outDir("cli_ok")),
             0);

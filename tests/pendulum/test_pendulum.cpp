@@ -410,6 +410,10 @@ TEST(Pendulum, CommandLineExitStatus) {
   // The hybrid body cannot position a composite posture given by --posture (the set-up's own
   // composite is substituted by upright-B, summary.json "substitutions").
   EXPECT_EQ(status("--setup kroell --deformable pelvis --posture seated+arms-horizontal --out " + outDir("cli_composite")), 2);
+  // erode_inverted_parts reaches the hybrid run (HybridCaseOptions): an unknown part is refused.
+  EXPECT_EQ(status("--setup chung --deformable pelvis --end-time 0.0005 --quiet --set erode_inverted_parts=no_such_part "
+                   "--out " + outDir("cli_erode")),
+            2);
   EXPECT_EQ(status("--setup viano-pelvis --resolution coarse --end-time 0.01 --quiet --set report=false "
                    "--set vtk_interval_s=0 --out " + outDir("cli_ok")),
             0);
