@@ -69,13 +69,7 @@ Vec3 nodeX(const std::vector<double>& x, int node) {
 }
 
 // Region of the contact-curve file for a hybrid skeleton link (as the sled's hybrid run).
-std::string regionOfLink(const std::string& link) {
-  const std::string seg = models::segmentOfLink(link);
-  if (seg == "thorax") return "thorax";
-  if (seg == "abdomen") return "abdomen";
-  if (seg == "pelvis") return "pelvis";
-  return gebodContactRegion(seg);
-}
+std::string regionOfLink(const std::string& link) { return hybridContactRegion(models::segmentOfLink(link)); }
 
 }  // namespace
 

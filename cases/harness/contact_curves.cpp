@@ -38,6 +38,11 @@ std::string gebodContactRegion(const std::string& segment) {
   return "leg";
 }
 
+std::string hybridContactRegion(const std::string& hybrid_segment) {
+  if (hybrid_segment == "thorax" || hybrid_segment == "abdomen" || hybrid_segment == "pelvis") return hybrid_segment;
+  return gebodContactRegion(hybrid_segment);
+}
+
 rigid::contact::ContactLaw regionContactLaw(const RegionLaw& r, double mu) {
   rigid::contact::ContactLaw law;
   law.force_N_vs_penetration_m = r.curve;

@@ -29,6 +29,10 @@ std::map<std::string, RegionLaw> readContactCurves(const std::string& path, doub
 /// pelvis, head and neck → head, *arm* → arm, every other segment (legs, feet) → leg.
 std::string gebodContactRegion(const std::string& segment);
 
+/// Contact-curve region of a hybrid-body segment name (models/body: thorax, abdomen, pelvis map
+/// to themselves; head, neck, arms and legs as gebodContactRegion).
+std::string hybridContactRegion(const std::string& hybrid_segment);
+
 /// The rigid/contact law of a region with Coulomb friction μ_s = μ_d = mu (Stribeck velocity
 /// 0.1 m/s, regularisation 0.01 m/s, as every case uses).
 rigid::contact::ContactLaw regionContactLaw(const RegionLaw& region, double mu);

@@ -99,15 +99,8 @@ namespace {
 
 // ---- data --------------------------------------------------------------------------------
 
-// Body region of each segment, which selects its contact curve (contact_curves.csv).
-std::string regionOf(const std::string& segment) {
-  if (segment == "upper_torso") return "thorax";
-  if (segment == "middle_torso") return "abdomen";
-  if (segment == "lower_torso") return "pelvis";
-  if (segment == "head" || segment == "neck") return "head";
-  if (segment.find("arm") != std::string::npos) return "arm";
-  return "leg";  // upper/lower legs and feet
-}
+// Body region of each segment, which selects its contact curve (contact_curves.csv):
+// gebodContactRegion / hybridContactRegion (cases/harness/contact_curves.h).
 
 enum class Role { kPlate, kSeat, kSupport };
 
@@ -235,14 +228,6 @@ void writePlateSummary(Json& summary, const std::vector<PlateOutcome>& plates, d
 // leftmost point. history.csv has the rigid run's columns: plate forces (rigid + FE), depths,
 // seat reaction, momentum and kinetic energy of the body, and for each of the 15 GEBOD
 // segments the COM of its hybrid segment (links with their tied FE nodes + free FE nodes).
-std::string regionOfSegment(const std::string& hybrid_segment) {
-  if (hybrid_segment == "thorax") return "thorax";
-  if (hybrid_segment == "abdomen") return "abdomen";
-  if (hybrid_segment == "pelvis") return "pelvis";
-  if (hybrid_segment == "head" || hybrid_segment == "neck") return "head";
-  if (hybrid_segment.find("arm") != std::string::npos) return "arm";
-  return "leg";
-}
 
 SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::string>& settings_echo,
                          const std::string& wall_file, const std::string& curves_file,
@@ -307,7 +292,7 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   const Json body_report_before = hc.bodyReport();
   hc.start([&](const std::string& link, int k) {
     const Role role = wall[static_cast<std::size_t>(k)].role;
-    return regionContactLaw(regions.at(regionOfSegment(models::segmentOfLink(link))),
+    return regionContactLaw(regions.at(hybridContactRegion(models::segmentOfLink(link))),
                             role == Role::kPlate  ? spec.wall_friction
                             : role == Role::kSeat ? spec.seat_friction
                                                   : spec.support_friction);
@@ -646,7 +631,7 @@ SledResult runSled(const SledSpec& spec, const std::map<std::string, std::string
   for (std::size_t j = 0; j < model.obstacles.size(); ++j) {
     const Role role = wall[j].role;
     for (int i = 0; i < n_seg; ++i) {
-      const std::string region = regionOf(skel.segments()[static_cast<std::size_t>(i)].name);
+      const std::string region = gebodContactRegion(skel.segments()[static_cast<std::size_t>(i)].name);
       const auto key = std::make_pair(region, static_cast<int>(role));
       if (!law_of.count(key)) {
         const RegionLaw& r = regions.at(region);
