@@ -20,6 +20,7 @@
 // Stable step: l (FB bound or V/A_max, hex8_geometry.h) over the dilatational speed.
 #pragma once
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "deformable/elements/hex8_1pt_elastic.h"
@@ -78,6 +79,7 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
 
   // Per lane: material update, bulk viscosity, stable step (scalar: the material is generic).
   double sig[6][kLanes], rhoCur[kLanes], wave[kLanes], shear[kLanes];
+  [[maybe_unused]] double devForce[3][8][kLanes];  // UsesFBar: σ'(J_V F̄⁻ᵀ b⁰_I − b_I) [N]
   bool live[kLanes];
   for (int l = 0; l < kLanes; ++l) {
     live[l] = l < count && V[l] > 0 && Vm[l] > 0;
@@ -96,9 +98,11 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
       for (int j = 0; j < 3; ++j) k.L(i, j) = g.L[i][j][l];
     k.dt = in.dt;
     k.J = V[l] / e.V0;
+    [[maybe_unused]] Eigen::Matrix3d Bdev;  // J_V F̄⁻ᵀ (UsesFBar: the deviatoric force map)
+    [[maybe_unused]] double b0[3][8];
     if constexpr (NeedsDeformationGradient<M>::value) {
-      // F = Σ_I x_I ⊗ b⁰_I / V₀ (uniform-strain deformation gradient).
-      double X0[3][8], b0[3][8];
+      // F̄ = Σ_I x_I ⊗ b⁰_I / V₀ (uniform-strain deformation gradient).
+      double X0[3][8];
       for (int I = 0; I < 8; ++I)
         for (int i = 0; i < 3; ++i) X0[i][I] = in.X[3 * e.nodes[I] + i];
       volumeGradient(X0, b0);
@@ -108,6 +112,35 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
           for (int I = 0; I < 8; ++I) sum += g.xn[i][I][l] * b0[j][I];
           k.F(i, j) = sum / e.V0;
         }
+      if constexpr (UsesFBar<M>::value) {
+        // Volume-consistent gradient (header): F = (J_V/det F̄)^(1/3) F̄, J_V = V/V₀, and the
+        // rate of that F at x^{n−½}: L = Ḟ̄ F̄⁻¹ + ⅓(V̇/V − tr(Ḟ̄ F̄⁻¹)) I, V̇/V = tr L_FB.
+        Eigen::Matrix3d Fm, Fdot;
+        const double halfDt = 0.5 * in.dt;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            double sm = 0, sd = 0;
+            for (int I = 0; I < 8; ++I) {
+              const double xv = g.vv[i][I][l];
+              sm += (g.xn[i][I][l] - halfDt * xv) * b0[j][I];
+              sd += xv * b0[j][I];
+            }
+            Fm(i, j) = sm / e.V0;
+            Fdot(i, j) = sd / e.V0;
+          }
+        const double detF = k.F.determinant(), detFm = Fm.determinant();
+        if (!(detF > 0) || !(detFm > 0)) {  // the mean gradient inverted: no F of det J_V
+          live[l] = false;
+          r.failed = true;
+          continue;
+        }
+        const double trV = k.L.trace();
+        k.L = Fdot * Fm.inverse();
+        const double corr = (trV - k.L.trace()) / 3.0;
+        for (int i = 0; i < 3; ++i) k.L(i, i) += corr;
+        Bdev = k.J * k.F.inverse().transpose();
+        k.F *= std::cbrt(k.J / detF);
+      }
     } else {
       k.F.setIdentity();
     }
@@ -129,6 +162,18 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
     sig[3][l] = st[3];
     sig[4][l] = st[4];
     sig[5][l] = st[5];
+    if constexpr (UsesFBar<M>::value) {
+      // f_I = σ' J_V F̄⁻ᵀ b⁰_I + p b_I (header); the assembly adds σ b_I, so add σ'(B_I − b_I).
+      const double pm = (st[0] + st[1] + st[2]) / 3.0;
+      Eigen::Matrix3d sdev;
+      sdev << st[0] - pm, st[3], st[5], st[3], st[1] - pm, st[4], st[5], st[4], st[2] - pm;
+      for (int I = 0; I < 8; ++I) {
+        const Eigen::Vector3d B = Bdev * Eigen::Vector3d(b0[0][I], b0[1][I], b0[2][I]);
+        const Eigen::Vector3d d =
+            sdev * (B - Eigen::Vector3d(g.b[0][I][l], g.b[1][I][l], g.b[2][I][l]));
+        for (int i = 0; i < 3; ++i) devForce[i][I][l] = d(i);
+      }
+    }
     rhoCur[l] = p.density / k.J;
     wave[l] = pr.waveSpeed;
     if constexpr (HG == HourglassForm::kShearStiffness) shear[l] = M::shearModulus(p, *e.h);
@@ -156,6 +201,14 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
   double work[kLanes];
   hexForceBatch(g, sig, live, count, nodes, hourglass, HG != HourglassForm::kViscous, coef,
                 in.dt, Q, f, work);
+  if constexpr (UsesFBar<M>::value)
+    for (int l = 0; l < count; ++l) {
+      if (!live[l]) continue;
+      for (int I = 0; I < 8; ++I) {
+        const int n = 3 * nodes[l][I];
+        for (int i = 0; i < 3; ++i) f[n + i] += devForce[i][I][l];
+      }
+    }
   if (hourglass)
     for (int l = 0; l < count; ++l)
       if (live[l]) res[l].hourglassWork = work[l] * in.dt;

@@ -26,6 +26,7 @@
 
 #include "deformable/elements/hex8_1pt.h"
 #include "deformable/elements/hex8_sri.h"
+#include "deformable/elements/tet4.h"
 #include "deformable/materials/registry.h"
 #include "models/tissue/tissue_materials.h"
 
@@ -115,7 +116,7 @@ std::vector<double> place(const std::vector<double>& X, const Pose& q, const Eig
 }
 
 /// The stored energy Π [J] of the element at x: hex8_sri Σ_g w⁰_g W(F̄_g), F̄_g = (J̄/J_g)^(⅓)F_g;
-/// hex8_1pt V₀ W(F), F = Σ x_I ⊗ b⁰_I / V₀.
+/// hex8_1pt V₀ W(F), F = (J_V/det F̄)^(⅓) F̄, F̄ = Σ x_I ⊗ b⁰_I / V₀, J_V = V/V₀.
 template <class P>
 double storedEnergy(const P& p, const std::vector<double>& X, const std::vector<double>& x,
                     bool sri) {
@@ -137,6 +138,7 @@ double storedEnergy(const P& p, const std::vector<double>& X, const std::vector<
         for (int I = 0; I < 8; ++I) s += xa[i][I] * b0[j][I];
         F(i, j) = s / V0;
       }
+    F *= std::cbrt((V / V0) / F.determinant());
     return V0 * energyDensity(p, F);
   }
   double sum = 0;
@@ -389,6 +391,280 @@ TEST(EnergyPositivity, MuscleStretchTablesMonotoneInTensionAndTo45PercentCompres
     std::printf("muscle curve %g 1/s: f decreases below lambda_bar = %.3f\n", p.rates[k],
                 std::exp(firstDecrease));
     EXPECT_GE(t.slope(t.x0 + t.dx * (t.f.size() - 1) + 1.0), 0.0);  // tension extrapolation
+  }
+}
+
+// ---- one-point hex: closed loops with hourglass motion on a distorted element ----
+// The one-point hex gives an F-based material the uniform-strain gradient. Before the fix
+// (main at b352e41) that was F̄ = Σ x_I ⊗ b⁰_I / V₀ itself, whose det differs from the exact
+// volume ratio V/V₀ of a non-parallelepiped (hourglassed) element, while the pressure acted
+// through b = ∂V/∂x: not the gradient of any energy. The kernel is now the gradient of
+// Π = V₀ W(F), F = (J_V/det F̄)^(1/3) F̄, J_V = V/V₀ (hex8_1pt.h); these loops check that on a
+// distorted element driven through a closed loop in node space that includes two hourglass
+// modes (which change V at fixed F̄), hourglass control off:
+//   ∮ f·dx → 0 and E_int → 0 at the end, and along the path E_int = ∮ f·dx = Π,
+// the deviation shrinking as dt² (trapezoid rule for ∮ f·dx, midpoint rate for E_int: both
+// second order; at N and 2N steps per leg the deviation must fall at least 3×).
+
+/// The lung card of models/organs/organs.cpp addMaterials: K 100 kPa, C 0.5035 N/m,
+/// Δ 0.25 mm, α 0.183, β −0.291, C₁ 0.004825 N/m, C₂ 2.71 (small-strain G ≈ 69 Pa).
+Lung::Params lungOrgans(bool volumetricOnly = false) {
+  const MaterialCard card = makeMaterial(
+      "lung_tissue",
+      {{"RO", 600.0}, {"K", 1e5}, {"C", volumetricOnly ? 0.0 : 0.5035}, {"DELTA", 2.5e-4},
+       {"ALPHA", 0.183}, {"BETA", -0.291}, {"C1", volumetricOnly ? 0.0 : 0.004825}, {"C2", 2.71}},
+      "test: organs lung card");
+  return std::get<Lung::Params>(card.params);
+}
+/// W(F) − W(I) [J/m³] (Lung::energy keeps the constant C/(2Δ) of the exponential term).
+double energyDensity(const Lung::Params& p, const Eigen::Matrix3d& F) {
+  return Lung::energy(p, F) - Lung::energy(p, Eigen::Matrix3d::Identity());
+}
+
+/// A distorted element: the cube [−h/2, h/2]³ with each node moved by up to 0.15 h (fixed
+/// offsets), so no face is a parallelogram.
+std::vector<double> distortedNodes() {
+  static constexpr double kOffset[8][3] = {
+      {0.10, -0.05, 0.08}, {-0.07, 0.12, -0.04}, {0.05, 0.09, 0.13},  {-0.12, -0.06, 0.02},
+      {0.03, 0.15, -0.09}, {0.11, -0.08, 0.06},  {-0.04, -0.10, -0.12}, {0.08, 0.04, 0.10}};
+  std::vector<double> X = referenceNodes();
+  for (int I = 0; I < 8; ++I)
+    for (int i = 0; i < 3; ++i) X[3 * I + i] += kOffset[I][i] * kH;
+  return X;
+}
+
+/// One state of an hourglass loop: x_I = R(θ) J^(⅓) S(γ) (X_I + u_I),
+/// u_I = h/2 (a Γ₁ᵢ e_x + c Γ₂ᵢ e_y + d Γ₃ᵢ e_z) (Γ: ηζ, ζξ, ξη at the nodes, hex8_geometry.h).
+struct HgPose {
+  double J = 1, gamma = 0, theta = 0, a = 0, c = 0, d = 0;
+};
+std::vector<double> placeHg(const std::vector<double>& X, const HgPose& q) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(0, 1) = q.gamma;
+  const Eigen::Matrix3d A =
+      Eigen::AngleAxisd(q.theta, kAxisTilted.normalized()).toRotationMatrix() * std::cbrt(q.J) * S;
+  std::vector<double> x(24);
+  for (int I = 0; I < 8; ++I) {
+    const Eigen::Vector3d u = 0.5 * kH *
+                              Eigen::Vector3d(q.a * hex8::kGamma[0][I], q.c * hex8::kGamma[1][I],
+                                              q.d * hex8::kGamma[2][I]);
+    const Eigen::Vector3d y = A * (Eigen::Vector3d(X[3 * I], X[3 * I + 1], X[3 * I + 2]) + u);
+    for (int i = 0; i < 3; ++i) x[3 * I + i] = y(i);
+  }
+  return x;
+}
+
+/// Π = V₀ W(F), F = (J_V / det F̄)^(⅓) F̄, F̄ = Σ x_I ⊗ b⁰_I / V₀, J_V = V/V₀ [J].
+template <class P>
+double onePointStoredEnergy(const P& p, const std::vector<double>& X, const std::vector<double>& x) {
+  double Xa[3][8], xa[3][8], b0[3][8], b[3][8];
+  for (int I = 0; I < 8; ++I)
+    for (int i = 0; i < 3; ++i) {
+      Xa[i][I] = X[3 * I + i];
+      xa[i][I] = x[3 * I + i];
+    }
+  hex8::volumeGradient(Xa, b0);
+  hex8::volumeGradient(xa, b);
+  const double V0 = hex8::volumeFromGradient(Xa, b0), V = hex8::volumeFromGradient(xa, b);
+  Eigen::Matrix3d F;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double s = 0;
+      for (int I = 0; I < 8; ++I) s += xa[i][I] * b0[j][I];
+      F(i, j) = s / V0;
+    }
+  F *= std::cbrt((V / V0) / F.determinant());
+  return V0 * energyDensity(p, F);
+}
+
+struct LoopTrace {
+  double maxStored = 0;   ///< max Π along the loop [J]
+  double maxWorkErr = 0;  ///< max |E_int − Π| [J]
+  double maxFdxErr = 0;   ///< max |∮f·dx − Π| [J]
+  double endWork = 0, endFdx = 0, minWork = 0;  ///< E_int and ∮f·dx at the end [J]
+  double maxVolumeMismatch = 0;  ///< max |V/V₀ − det F̄| along the loop [-]
+};
+
+/// Drives one hex8_1pt (viscous form, Q_hg = 0, no bulk viscosity) through the poses,
+/// `steps` per leg of `legTime` [s].
+template <class M>
+LoopTrace driveHourglassLoop(const typename M::Params& p, const std::vector<HgPose>& poses,
+                             int steps, double legTime) {
+  const std::vector<double> X = distortedNodes();
+  const int nodes[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  const double V0 = hex8::referenceVolume(X.data(), nodes);
+  typename M::History h;
+  Voigt6 stress{};
+  double Qhg[12] = {};
+  std::vector<double> xPrev = placeHg(X, poses.front()), v(24), f(24), fPrev(24, 0.0);
+  LoopTrace tr;
+  double E = 0, Wfdx = 0;
+  const double dt = legTime / steps;
+  for (std::size_t leg = 0; leg + 1 < poses.size(); ++leg)
+    for (int n = 1; n <= steps; ++n) {
+      const double s = static_cast<double>(n) / steps;
+      const HgPose& A = poses[leg];
+      const HgPose& B = poses[leg + 1];
+      const HgPose q{A.J + s * (B.J - A.J),         A.gamma + s * (B.gamma - A.gamma),
+                     A.theta + s * (B.theta - A.theta), A.a + s * (B.a - A.a),
+                     A.c + s * (B.c - A.c),         A.d + s * (B.d - A.d)};
+      const std::vector<double> x = placeHg(X, q);
+      for (int i = 0; i < 24; ++i) v[i] = (x[i] - xPrev[i]) / dt;
+      std::fill(f.begin(), f.end(), 0.0);
+      const SolidStepInputs in{X.data(), x.data(), v.data(), dt, 0.0, 0.0, 0.0, false};
+      const ElementResult r = hex8::onePointForce<M, HourglassForm::kViscous>(
+          p, h, stress, Qhg, nodes, V0, in, f.data());
+      EXPECT_FALSE(r.failed);
+      E += r.internalWork;
+      for (int i = 0; i < 24; ++i) Wfdx += 0.5 * (fPrev[i] + f[i]) * (x[i] - xPrev[i]);
+      const double W = onePointStoredEnergy(p, X, x);
+      tr.maxStored = std::max(tr.maxStored, W);
+      tr.maxWorkErr = std::max(tr.maxWorkErr, std::abs(E - W));
+      tr.maxFdxErr = std::max(tr.maxFdxErr, std::abs(Wfdx - W));
+      tr.minWork = std::min(tr.minWork, E);
+      {
+        double xa[3][8], Xa[3][8], b0[3][8], b[3][8];
+        for (int I = 0; I < 8; ++I)
+          for (int i = 0; i < 3; ++i) {
+            xa[i][I] = x[3 * I + i];
+            Xa[i][I] = X[3 * I + i];
+          }
+        hex8::volumeGradient(Xa, b0);
+        hex8::volumeGradient(xa, b);
+        Eigen::Matrix3d Fb;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            double t = 0;
+            for (int I = 0; I < 8; ++I) t += xa[i][I] * b0[j][I];
+            Fb(i, j) = t / V0;
+          }
+        tr.maxVolumeMismatch = std::max(
+            tr.maxVolumeMismatch, std::abs(hex8::volumeFromGradient(xa, b) / V0 - Fb.determinant()));
+      }
+      xPrev = x;
+      fPrev = f;
+    }
+  tr.endWork = E;
+  tr.endFdx = Wfdx;
+  return tr;
+}
+
+/// Compress 15 %, add the three hourglass modes one by one (they change V at fixed F̄), expand
+/// to +10 % with shear, rotate, remove the modes, return to the reference: closed in node space.
+std::vector<HgPose> hourglassLoop() {
+  return {{},
+          {0.85, 0, 0, 0, 0, 0},
+          {0.85, 0, 0, 0.25, 0, 0},
+          {0.85, 0, 0, 0.25, 0.25, 0.15},
+          {1.10, 0.4, 0, 0.25, 0.25, 0.15},
+          {1.10, 0.4, M_PI / 3, 0, 0.25, 0.15},
+          {1.00, 0, M_PI / 3, 0, 0, 0},
+          {}};
+}
+
+/// The loop at N = 100 and 200 steps per leg: at 200, the deviations of E_int and ∮f·dx from
+/// Π along the path and their end values are ≤ 1e-3 max Π, and each fell ≥ 3× from N = 100
+/// (second order; 1e-12 max Π is the round-off floor).
+template <class M>
+void expectOnePointPotential(const typename M::Params& p, double legTime, const std::string& name) {
+ for (bool reversed : {false, true}) {
+  std::vector<HgPose> loop = hourglassLoop();
+  if (reversed) std::reverse(loop.begin(), loop.end());
+  const std::string what = name + (reversed ? " reversed" : "");
+  const LoopTrace c = driveHourglassLoop<M>(p, loop, 100, legTime);
+  const LoopTrace t = driveHourglassLoop<M>(p, loop, 200, legTime);
+  std::printf("%-37s max stored %.4g J, |V/V0 - det Fbar| up to %.3g; N=100/200: "
+              "max|E_int-Pi| %.3g/%.3g J, max|fdx-Pi| %.3g/%.3g J, end E_int %.3g/%.3g J, "
+              "end fdx %.3g/%.3g J\n",
+              what.c_str(), t.maxStored, t.maxVolumeMismatch, c.maxWorkErr, t.maxWorkErr,
+              c.maxFdxErr, t.maxFdxErr, c.endWork, t.endWork, c.endFdx, t.endFdx);
+  ASSERT_GT(t.maxStored, 0.0) << what;
+  EXPECT_GT(t.maxVolumeMismatch, 1e-3) << what << ": the loop must move V away from det F̄";
+  const double tol = 1e-3 * t.maxStored, floor = 1e-12 * t.maxStored;
+  const auto secondOrder = [&](double coarse, double fine, const char* name) {
+    EXPECT_LE(std::abs(fine), tol) << what << ": " << name << " (max stored " << t.maxStored << " J)";
+    EXPECT_LE(std::abs(fine), std::max(std::abs(coarse) / 3, floor))
+        << what << ": " << name << " does not shrink as dt² (N=100: " << coarse << " J)";
+  };
+  secondOrder(c.maxWorkErr, t.maxWorkErr, "max |E_int - Pi|");
+  secondOrder(c.maxFdxErr, t.maxFdxErr, "max |fdx - Pi|");
+  secondOrder(c.endWork, t.endWork, "E_int at the end of the closed loop");
+  secondOrder(c.endFdx, t.endFdx, "net work of the closed loop");
+  EXPECT_GE(t.minWork, -tol) << what << ": internal energy went negative";
+ }
+}
+
+// Before the fix (main at b352e41) these loops did net work (numbers in the commit and in
+// hex8_1pt.h); after: second order in dt.
+TEST(OnePointPotential, LungHourglassLoop) {
+  expectOnePointPotential<Lung>(lungOrgans(), 1e-2, "lung (organs card)");
+}
+TEST(OnePointPotential, LungVolumetricOnlyHourglassLoop) {
+  expectOnePointPotential<Lung>(lungOrgans(true), 1e-2, "lung, K only");
+}
+TEST(OnePointPotential, GuccioneHourglassLoop) {
+  expectOnePointPotential<Guccione>(guccioneHeart(), 1e-2, "guccione (heart card)");
+}
+TEST(OnePointPotential, MuscleHourglassLoop) {
+  expectOnePointPotential<SimplifiedRubber>(muscleHeart(), kQuasiStatic, "muscle (quasi-static)");
+}
+
+// tet4 is affine (F = Σ x_I ⊗ b⁰_I / V₀ exactly, det F = V/V₀, b = V F⁻ᵀ b⁰/V₀), so σ b is
+// the gradient of V₀ W(F) for any nodal motion: a protection test (it passed before the fix).
+TEST(OnePointPotential, LungTet4Loop) {
+  const Lung::Params p = lungOrgans();
+  const std::vector<double> X = {0, 0, 0, kH, 0.1 * kH, 0, 0.2 * kH, 0.9 * kH, 0.1 * kH,
+                                 0.1 * kH, 0.3 * kH, 1.1 * kH};
+  // Closed loop through three distorted states (node displacements / h), back to X.
+  const double U[3][12] = {{0.1, 0, 0, -0.2, 0.05, 0, 0, 0.1, -0.1, 0.05, 0, -0.3},
+                           {-0.1, 0.1, 0, 0.2, -0.1, 0.1, 0.1, -0.2, 0, 0, 0.2, 0.1},
+                           {0, 0, 0.1, 0.1, 0.2, -0.1, -0.2, 0, 0.1, 0.1, -0.1, 0.2}};
+  const int nodes[4] = {0, 1, 2, 3};
+  const double V0 = tet4::referenceVolume(X.data(), nodes);
+  double Xa[3][4], b0[3][4];
+  for (int I = 0; I < 4; ++I)
+    for (int i = 0; i < 3; ++i) Xa[i][I] = X[3 * I + i];
+  tet4::volumeGradient(Xa, b0);
+  for (int steps : {100, 200}) {
+    Lung::History h;
+    Voigt6 stress{};
+    std::vector<double> xPrev = X, v(12), f(12), fPrev(12, 0.0);
+    double E = 0, Wfdx = 0, maxErr = 0, maxStored = 0;
+    const double dt = 1e-2 / steps;
+    for (int leg = 0; leg < 4; ++leg)
+      for (int n = 1; n <= steps; ++n) {
+        const double s = static_cast<double>(n) / steps;
+        std::vector<double> x(12);
+        for (int i = 0; i < 12; ++i) {
+          const double from = leg == 0 ? 0 : U[leg - 1][i], to = leg == 3 ? 0 : U[leg][i];
+          x[i] = X[i] + kH * (from + s * (to - from));
+        }
+        for (int i = 0; i < 12; ++i) v[i] = (x[i] - xPrev[i]) / dt;
+        std::fill(f.begin(), f.end(), 0.0);
+        const SolidStepInputs in{X.data(), x.data(), v.data(), dt, 0.0, 0.0, 0.0, false};
+        const ElementResult r = tet4::force<Lung>(p, h, stress, nodes, V0, in, f.data());
+        EXPECT_FALSE(r.failed);
+        E += r.internalWork;
+        for (int i = 0; i < 12; ++i) Wfdx += 0.5 * (fPrev[i] + f[i]) * (x[i] - xPrev[i]);
+        Eigen::Matrix3d F;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            double t = 0;
+            for (int I = 0; I < 4; ++I) t += x[3 * I + i] * b0[j][I];
+            F(i, j) = t / V0;
+          }
+        const double W = V0 * energyDensity(p, F);
+        maxStored = std::max(maxStored, W);
+        maxErr = std::max({maxErr, std::abs(E - W), std::abs(Wfdx - W)});
+        xPrev = x;
+        fPrev = f;
+      }
+    std::printf("tet4 lung loop N=%d: max stored %.4g J, max|E_int-Pi|,|fdx-Pi| %.3g J, end "
+                "E_int %.3g J, fdx %.3g J\n",
+                steps, maxStored, maxErr, E, Wfdx);
+    EXPECT_LE(maxErr, 1e-3 * maxStored);
+    EXPECT_LE(std::abs(E), 1e-3 * maxStored);
+    EXPECT_LE(std::abs(Wfdx), 1e-3 * maxStored);
   }
 }
 
