@@ -18,6 +18,26 @@
 //   The loops run over a batch of elements (kLanes, structure of arrays) to vectorise.
 //   γ is orthogonal to linear velocity fields, so the patch test holds on distorted meshes.
 // Stable step: l (FB bound or V/A_max, hex8_geometry.h) over the dilatational speed.
+//
+// Hyperelastic (total-Lagrangian) materials, UsesFBar<M> (Guccione, simplified rubber, lung):
+// the element is the potential Π = V₀ W(F) of the volume-consistent uniform gradient
+//   F̄ = Σ_I x_I ⊗ b⁰_I / V₀ (b⁰ = ∂V/∂X: FB's uniform strain, exact for linear fields),
+//   F  = (J_V / det F̄)^(1/3) F̄,   J_V = V/V₀   (det F = J_V: the one-point analogue of F-bar,
+//        de Souza Neto, Perić, Dutko, Owen 1996, IJSS 33:3277, hex8_sri.h),
+// and the force is its exact gradient. With Ḟ F⁻¹ = Ḟ̄ F̄⁻¹ + ⅓(V̇/V − tr(Ḟ̄ F̄⁻¹)) I,
+// Ẇ(F) = J_V σ:(Ḟ F⁻¹) and V̇ = Σ v_I·b_I:
+//   Π̇ = V σ':(Ḟ̄ F̄⁻¹) + p V̇   ⇒   f_I = J_V σ' F̄⁻ᵀ b⁰_I + p b_I   (σ' = dev σ, p = ⅓ tr σ),
+// and the material's rate L = Ḟ F⁻¹ at x^{n−½} (so the work ½(σⁿ⁻¹+σⁿ):D V^{n−½} dt is the
+// midpoint rule of Π̇). For a parallelepiped J_V F̄⁻ᵀ b⁰_I = b_I and det F̄ = J_V: the plain
+// element σ b. Otherwise (hourglass modes) they differ, and the plain element — σ(F̄) with
+// det F̄ as J, acting through b = ∂V/∂x — was not a potential: a closed node loop on a
+// distorted element with two hourglass modes (|V/V₀ − det F̄| ≤ 0.055) did net work ±72 % of
+// the largest stored energy for the lung card (±1.06e-3 of 1.46e-3 J), ±72 % for Guccione
+// and the muscle card (tests/deformable/test_energy_positivity.cpp OnePointPotential; main at
+// b352e41); the lung (K = 100 kPa, G ≈ 69 Pa, held in shear by hourglass control) went to
+// negative internal energy in the wsu sled (README "Sled"). Now the loop's work is O(dt²).
+// An element whose mean gradient inverts (det F̄ ≤ 0 with V > 0) fails like an inverted one.
+// Hypoelastic materials (rate form: elastic, plasticity, viscoelastic) keep F̄, σ b and FB's L.
 #pragma once
 
 #include <Eigen/LU>

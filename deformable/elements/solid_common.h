@@ -21,8 +21,11 @@ struct NeedsDeformationGradient<LinearElastic> : std::false_type {};
 /// Lagrangian: Guccione, simplified rubber, lung), so that the selective-reduced hex gives it the
 /// F-bar gradient F̄ = (J̄/J)^(1/3) F of its point (hex8_sri.h): with the point's own F the
 /// mean-dilatation element is not a potential for a nonlinear volumetric law (the element
-/// returned more work than was put in: cases/sled/README.md, myocardium bullet). Rate-form
-/// (hypoelastic) materials read only L and keep the plain B-bar kernel.
+/// returned more work than was put in: cases/sled/README.md, myocardium bullet). The one-point
+/// hex gives them its analogue F = (J_V/det F̄)^(1/3) F̄ and the force that is the gradient of
+/// V₀ W(F) (hex8_1pt.h; the plain uniform F̄ through ∂V/∂x returned work in hourglass loops:
+/// the lung's negative internal energy in the wsu sled). Rate-form (hypoelastic) materials read
+/// only L and keep the plain B-bar / σ b kernels.
 template <class M>
 struct UsesFBar : std::false_type {};
 template <>
