@@ -594,8 +594,11 @@ void expectOnePointPotential(const typename M::Params& p, double legTime, const 
  }
 }
 
-// Before the fix (main at b352e41) these loops did net work (numbers in the commit and in
-// hex8_1pt.h); after: second order in dt.
+// Before the fix (main at b352e41) the loop's net work and E_int at its end were +1.06e-3 J
+// (reversed: −1.06e-3 J, E_int < 0) against a largest stored energy of 1.46e-3 J for the lung
+// card (K only: ±1.05e-3 of 1.46e-3 J), ±23.1 of 32.0 J for Guccione, ±26.1 of 36.1 J for the
+// muscle card, the same at N = 100 and 200 (not a step-size error). After: lung 1.9e-8 J,
+// Guccione 4.2e-4 J, muscle 4.7e-4 J at N = 200, 4× less than at N = 100.
 TEST(OnePointPotential, LungHourglassLoop) {
   expectOnePointPotential<Lung>(lungOrgans(), 1e-2, "lung (organs card)");
 }
