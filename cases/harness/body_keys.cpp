@@ -25,6 +25,7 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.sternocostal = s.text("sternocostal", k.sternocostal);
   k.hourglass = s.text("hourglass", k.hourglass);
   k.hourglass_coefficient = s.number("hourglass_coefficient", k.hourglass_coefficient);
+  k.cage_spine_contact = s.boolean("cage_spine_contact", k.cage_spine_contact);
   k.erode_inverted_parts = s.text("erode_inverted_parts", k.erode_inverted_parts);
   // Every value is checked where the body reads it (models checkBodyOptions, checkOrganOptions);
   // the messages name the --set key.
@@ -56,6 +57,7 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["sternocostal"] = k.sternocostal;
   into["hourglass"] = k.hourglass;
   into["hourglass_coefficient"] = k.hourglass_coefficient;
+  into["cage_spine_contact"] = k.cage_spine_contact;
   into["erode_inverted_parts"] = k.erode_inverted_parts;
 }
 
@@ -85,6 +87,7 @@ void applyHybridBodyKeys(const HybridBodyKeys& k, models::BodyOptions& bo) {
   bo.sternocostal = k.sternocostal;
   bo.hourglass = k.hourglass;
   bo.hourglass_coefficient = k.hourglass_coefficient;
+  bo.cage_spine_contact = k.cage_spine_contact;
 }
 
 HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
@@ -108,6 +111,7 @@ HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
   k.sternocostal = bo.sternocostal;
   k.hourglass = bo.hourglass;
   k.hourglass_coefficient = bo.hourglass_coefficient;
+  k.cage_spine_contact = bo.cage_spine_contact;
   return k;
 }
 

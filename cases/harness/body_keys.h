@@ -49,6 +49,10 @@ struct HybridBodyKeys {
   std::string hourglass = models::BodyOptions{}.hourglass;
   /// BodyOptions::hourglass_coefficient: QM [-] of those parts, 0 = each part's own (0.1).
   double hourglass_coefficient = models::BodyOptions{}.hourglass_coefficient;
+  /// BodyOptions::cage_spine_contact: the cage's inner surface (sternum, cartilage, ribs, inner
+  /// wall) in contact with the thoracic vertebral bodies T1..T12 (models/body
+  /// cage_spine_contact.h; the vertebrae take the reaction). Default false.
+  bool cage_spine_contact = models::BodyOptions{}.cage_spine_contact;
   /// Comma-separated FE part names (e.g. heart_blood,aorta_blood) whose INVERTED elements erode
   /// instead of stopping the run (a crash-code remedy, LS-DYNA *CONTROL_TIMESTEP ERODE restricted
   /// to parts; fe::SolverOptions::erodeInvertedParts). Not a BodyOptions field: it reaches the run

@@ -5,6 +5,7 @@
 add_library(costa_models_body STATIC
   hybrid_body.cpp
   body_sources.cpp
+  cage_spine_contact.cpp
   mesh_quality.cpp
   body_vtk.cpp
   quiet_run.cpp)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 
+#include "models/body/cage_spine_contact.h"
 #include "models/gebod/gebod.h"
 #include "models/skeleton/anatomy.h"
 #include "models/skeleton/hybrid_skeleton.h"
@@ -169,6 +170,17 @@ void buildThoraxSegment(BodyAssembly& a, const std::string& segment) {
   a.nodeSet("chest_band_rib10", th.chestBandRib10);
   a.nodeSet("costal_cartilage", th.cartilageNodes);
   a.landmarkNode("jugular_notch", th.jugularNode, carrier);
+  // BodyOptions::cage_spine_contact: the cage's inner surface against the thoracic vertebral
+  // bodies (cage_spine_contact.h). Slaves: sternum ∪ cartilage ∪ inner wall layer (the rib beam
+  // nodes are in it), minus the posterior bridge (tied to the spine); buildHybridBody drops the
+  // tied nodes and those that start inside a vertebra's primitive.
+  if (o.cage_spine_contact) {
+    std::set<int> slaves(th.innerNodes.begin(), th.innerNodes.end());
+    slaves.insert(th.sternumNodes.begin(), th.sternumNodes.end());
+    slaves.insert(th.cartilageNodes.begin(), th.cartilageNodes.end());
+    for (int n : th.posteriorNodes) slaves.erase(n);
+    addCageSpineContact(a, anatomy, std::vector<int>(slaves.begin(), slaves.end()));
+  }
   for (int side = 0; side < 2; ++side) {
     const std::string s = side == 0 ? "left" : "right";
     a.landmarkNode("accelerometer_rib4_" + s, th.accelerometerRib4[side], carrier);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <regex>
 
@@ -539,8 +540,41 @@ HybridBody buildHybridBody(const BodyOptions& options, const std::string& out_di
   body.state_setup = assembly.state_setup;
   for (const auto& t : assembly.ties)
     body.tied.push_back({t.name, body.skeleton->segmentIndex(t.link), t.nodes});
+  // A body rigid contact (node against a primitive on a link) leaves out its slave nodes that
+  // are tied to a skeleton link (they move with a body: a contact on them only pushes the
+  // skeleton against itself) and those that start inside the primitive after positioning (a
+  // contact that starts penetrated pushes them out with the full penalty at t = 0), each listed
+  // in `warnings` by count.
+  std::vector<std::uint8_t> tiedNode(static_cast<std::size_t>(nn), 0);
+  for (const auto& t : body.tied)
+    for (int v : t.nodes)
+      if (v >= 0 && v < nn) tiedNode[static_cast<std::size_t>(v)] = 1;
   for (auto& [spec, link] : assembly.rigid_contacts) {
     spec.segment = body.skeleton->segmentIndex(link);
+    const rigid::Pose X_GB = body.skeleton->pose(spec.segment);
+    const rigid::Mat33 R_GO = X_GB.R_GB * spec.X_BO.R_GB;
+    const Vec3 p_GO = X_GB.p_GB + X_GB.R_GB * spec.X_BO.p_GB;
+    std::vector<int> kept;
+    int tiedOut = 0, insideOut = 0;
+    for (int v : spec.nodes) {
+      if (v >= 0 && v < nn && tiedNode[static_cast<std::size_t>(v)]) {
+        ++tiedOut;
+        continue;
+      }
+      if (v >= 0 && v < nn) {
+        const Vec3 x(body.mesh.X[3 * v], body.mesh.X[3 * v + 1], body.mesh.X[3 * v + 2]);
+        if (couplings::penetration(spec.primitive, R_GO.transpose() * (x - p_GO)).depth_m > 0) {
+          ++insideOut;
+          continue;
+        }
+      }
+      kept.push_back(v);  // out-of-range indices are the coupling's InputError
+    }
+    if (tiedOut + insideOut > 0)
+      body.warnings.push_back("rigid contact '" + spec.name + "': " + std::to_string(tiedOut) +
+                              " slave nodes tied to a link and " + std::to_string(insideOut) +
+                              " starting inside the primitive left out (" + std::to_string(kept.size()) + " kept)");
+    spec.nodes = std::move(kept);
     body.rigid_contacts.push_back(spec);
   }
   // couplings/surface_contact.h works on the boundary quads of hex parts: a contact naming a

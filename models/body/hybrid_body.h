@@ -185,6 +185,14 @@ struct BodyOptions {
   /// pressed by the wall spreads its load over its 4 nodes instead of 1–3 nodes taking it all
   /// (models/organs/README.md, "Impacts with the organ contacts"). InputError outside 0..4.
   int organ_contact_face_gauss_order = 0;
+  /// Contact of the deformable cage with the thoracic vertebral bodies (models/body
+  /// cage_spine_contact.h): the sternum, costal cartilage, ribs and the wall's inner layer
+  /// (their centreline nodes) against one rigid rounded cylinder per vertebra T1..T12 (the body
+  /// and half of each adjacent disc, radius = half the body depth + half the sternum
+  /// thickness), fixed in the vertebra's link, so the vertebra takes the reaction; soft-constraint
+  /// penalty (SOFSCL 0.1, ζ 0.1), frictionless. OFF by default (stored references; measured in
+  /// models/thorax/README.md "Why the frontal thorax is soft"). No effect on a rigid thorax.
+  bool cage_spine_contact = false;
   /// Builders replacing the default one of a segment (tests; alternative meshes).
   std::map<std::string, SegmentBuilder> builders;
 };

@@ -146,6 +146,16 @@ TYPED_TEST(CaseBodyKeys, HourglassKeysReachTheBodyOptions) {
   EXPECT_EQ(j["hourglass_coefficient"], 0.05);
 }
 
+// The cage–spine contact key (models/body BodyOptions::cage_spine_contact, cage_spine_contact.h).
+TYPED_TEST(CaseBodyKeys, CageSpineContactKeyReachesTheBodyOptions) {
+  const costa::models::BodyOptions b0 = hybridBodyOptions(specFrom<TypeParam>({}), "standing", "");
+  EXPECT_FALSE(b0.cage_spine_contact);
+  const TypeParam spec = specFrom<TypeParam>({"cage_spine_contact=true"});
+  EXPECT_TRUE(hybridBodyOptions(spec, "standing", "").cage_spine_contact);
+  EXPECT_EQ(hybridBodyKeysJson(spec)["cage_spine_contact"], true);
+  EXPECT_THROW(specFrom<TypeParam>({"cage_spine_contact=maybe"}), costa::InputError);
+}
+
 TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
   for (const std::string set : {"shoulder_fe_bones=maybe", "cavity=hollow", "organs=perhaps", "organ_heart_wall_layers=9",
                                 "organ_heart_blood=water", "organ_glue_max_gap_m=-1", "organ_lung_mesh=round",

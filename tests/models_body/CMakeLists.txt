@@ -4,7 +4,7 @@
 # the whole body; CI runs the 2 ms versions).
 add_executable(costa_models_body_tests
   test_body_assembly.cpp test_body_shoulder.cpp test_mesh_quality.cpp test_segment_options.cpp
-  test_body_organ_contact.cpp test_body_shoulder_contact.cpp)
+  test_body_organ_contact.cpp test_body_shoulder_contact.cpp test_body_cage_spine_contact.cpp)
 target_link_libraries(costa_models_body_tests PRIVATE costa_models_body costa_models_shoulder costa_case_harness
   GTest::gtest_main costa_warnings)
 target_compile_definitions(costa_models_body_tests PRIVATE
