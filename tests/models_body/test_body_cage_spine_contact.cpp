@@ -127,6 +127,34 @@ TEST(CageSpineContact, WiredOnlyWithTheOptionOnEachThoracicVertebraNoSlaveTiedOr
     gap = std::min(gap, g);
   }
   EXPECT_GT(gap, 0.04);  // > 40 mm everywhere: the mediastinum lies between
+  // The nearest slave of each primitive (any group): the costovertebral region lies close.
+  for (const auto& rc : b.rigid_contacts) {
+    if (rc.name.find("cage_spine_") != 0) continue;
+    const rigid::Pose X = b.skeleton->pose(rc.segment);
+    const Vec3 p_GO = X.p_GB + X.R_GB * rc.X_BO.p_GB;
+    const rigid::Mat33 R_GO = X.R_GB * rc.X_BO.R_GB;
+    double g = 1e9;
+    int node = -1;
+    for (int n : rc.nodes) {
+      const Vec3 y = R_GO.transpose() * (at(b.mesh.X, n) - p_GO);
+      const double dz = std::max(0.0, std::abs(y.z()) - rc.primitive.half_length_m);
+      const double dr = std::max(0.0, std::hypot(y.x(), y.y()) - rc.primitive.radius_m);
+      if (std::hypot(dz, dr) < g) {
+        g = std::hypot(dz, dr);
+        node = n;
+      }
+    }
+    std::string parts;
+    for (const auto& blk : b.mesh.blocks)
+      for (int v : blk.conn)
+        if (v == node) {
+          if (parts.find(b.mesh.parts[blk.part].name) == std::string::npos) parts += b.mesh.parts[blk.part].name + " ";
+          break;
+        }
+    const Vec3 y = R_GO.transpose() * (at(b.mesh.X, node) - p_GO);
+    std::printf("[cage spine] %s: %zu slaves, nearest node %d (%s) %.1f mm away, at (%.0f, %.0f, %.0f) mm in O\n",
+                rc.name.c_str(), rc.nodes.size(), node, parts.c_str(), 1e3 * g, 1e3 * y.x(), 1e3 * y.y(), 1e3 * y.z());
+  }
 }
 
 // One hex, at rest, its corner node pressed δ = 0.5 mm radially into the T7 primitive (axis along
