@@ -135,19 +135,15 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
       if constexpr (UsesFBar<M>::value) {
         // Volume-consistent gradient (header): F = (J_V/det F̄)^(1/3) F̄, J_V = V/V₀, and the
         // rate of that F at x^{n−½}: L = Ḟ̄ F̄⁻¹ + ⅓(V̇/V − tr(Ḟ̄ F̄⁻¹)) I, V̇/V = tr L_FB.
-        Eigen::Matrix3d Fm, Fdot;
-        const double halfDt = 0.5 * in.dt;
+        // Ḟ̄ = Σ_I v_I ⊗ b⁰_I / V₀; F̄ at x^{n−½} = F̄ⁿ − ½dt Ḟ̄ (F̄ is linear in x).
+        Eigen::Matrix3d Fdot;
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) {
-            double sm = 0, sd = 0;
-            for (int I = 0; I < 8; ++I) {
-              const double xv = g.vv[i][I][l];
-              sm += (g.xn[i][I][l] - halfDt * xv) * b0[j][I];
-              sd += xv * b0[j][I];
-            }
-            Fm(i, j) = sm / e.V0;
+            double sd = 0;
+            for (int I = 0; I < 8; ++I) sd += g.vv[i][I][l] * b0[j][I];
             Fdot(i, j) = sd / e.V0;
           }
+        const Eigen::Matrix3d Fm = k.F - (0.5 * in.dt) * Fdot;
         const double detF = k.F.determinant(), detFm = Fm.determinant();
         if (!(detF > 0) || !(detFm > 0)) {  // the mean gradient inverted: no F of det J_V
           live[l] = false;
