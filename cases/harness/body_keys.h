@@ -51,7 +51,7 @@ struct HybridBodyKeys {
   double hourglass_coefficient = models::BodyOptions{}.hourglass_coefficient;
   /// BodyOptions::cage_spine_contact: the cage's inner surface (sternum, cartilage, ribs, inner
   /// wall) in contact with the thoracic vertebral bodies T1..T12 (models/body
-  /// cage_spine_contact.h; the vertebrae take the reaction). Default false.
+  /// cage_spine_contact.h; the vertebrae take the reaction). Default true.
   bool cage_spine_contact = models::BodyOptions{}.cage_spine_contact;
   /// Comma-separated FE part names (e.g. heart_blood,aorta_blood) whose INVERTED elements erode
   /// instead of stopping the run (a crash-code remedy, LS-DYNA *CONTROL_TIMESTEP ERODE restricted

@@ -190,9 +190,11 @@ struct BodyOptions {
   /// (their centreline nodes) against one rigid rounded cylinder per vertebra T1..T12 (the body
   /// and half of each adjacent disc, radius = half the body depth + half the sternum
   /// thickness), fixed in the vertebra's link, so the vertebra takes the reaction; soft-constraint
-  /// penalty (SOFSCL 0.1, ζ 0.1), frictionless. OFF by default (stored references; measured in
-  /// models/thorax/README.md "Why the frontal thorax is soft"). No effect on a rigid thorax.
-  bool cage_spine_contact = false;
+  /// penalty (SOFSCL 0.1, ζ 0.1), frictionless. ON by default since 2026-12-14: without it the
+  /// sternum of a broken cage passes through the spine (kroell 6.67); it first acts at ~85 mm
+  /// of skeletal deflection (models/thorax/README.md "Why the frontal thorax is soft", item 6).
+  /// No effect on a rigid thorax.
+  bool cage_spine_contact = true;
   /// Builders replacing the default one of a segment (tests; alternative meshes).
   std::map<std::string, SegmentBuilder> builders;
 };

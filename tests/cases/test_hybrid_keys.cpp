@@ -149,10 +149,10 @@ TYPED_TEST(CaseBodyKeys, HourglassKeysReachTheBodyOptions) {
 // The cage–spine contact key (models/body BodyOptions::cage_spine_contact, cage_spine_contact.h).
 TYPED_TEST(CaseBodyKeys, CageSpineContactKeyReachesTheBodyOptions) {
   const costa::models::BodyOptions b0 = hybridBodyOptions(specFrom<TypeParam>({}), "standing", "");
-  EXPECT_FALSE(b0.cage_spine_contact);
-  const TypeParam spec = specFrom<TypeParam>({"cage_spine_contact=true"});
-  EXPECT_TRUE(hybridBodyOptions(spec, "standing", "").cage_spine_contact);
-  EXPECT_EQ(hybridBodyKeysJson(spec)["cage_spine_contact"], true);
+  EXPECT_TRUE(b0.cage_spine_contact);  // on by default since 2026-12-14
+  const TypeParam spec = specFrom<TypeParam>({"cage_spine_contact=false"});
+  EXPECT_FALSE(hybridBodyOptions(spec, "standing", "").cage_spine_contact);
+  EXPECT_EQ(hybridBodyKeysJson(spec)["cage_spine_contact"], false);
   EXPECT_THROW(specFrom<TypeParam>({"cage_spine_contact=maybe"}), costa::InputError);
 }
 
