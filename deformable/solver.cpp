@@ -42,6 +42,7 @@ inline void accumulate(const ElementBlock& blk, BlockState& bs, int e, const Ele
     ++cs.failed;
     return;
   }
+  cs.failedPoints += r.failedPoints;
   cs.internal += r.internalWork;
   cs.hourglass += r.hourglassWork;
   cs.damping += r.dampingWork;
@@ -499,8 +500,8 @@ void ExplicitSolver::runTask(const ElementTask& t, State& s, ChunkSum& cs) const
                                                 &bs.frame[3 * e], &blk.conn[2 * e],
                                                 blk.refVolume[e], sec, in, w, f, mom, allFailed);
               // The whole section has failed, or the part's fraction of its points.
-              r.materialFailed =
-                  allFailed || (erodeAt <= np && failedPoints<M>(&hist[np * e], np) >= erodeAt);
+              r.failedPoints = failedPoints<M>(&hist[np * e], np);
+              r.materialFailed = allFailed || (erodeAt <= np && r.failedPoints >= erodeAt);
               return r;
             });
           }
@@ -513,8 +514,8 @@ void ExplicitSolver::runTask(const ElementTask& t, State& s, ChunkSum& cs) const
               ElementResult r = shell4::force<M>(
                   p, &hist[np * e], &bs.stress[np * e], &bs.hourglass[5 * e], &blk.conn[4 * e],
                   blk.refVolume[e], sec, part.hourglassCoefficient, in, w, f, mom, allFailed);
-              r.materialFailed =
-                  allFailed || (erodeAt <= np && failedPoints<M>(&hist[np * e], np) >= erodeAt);
+              r.failedPoints = failedPoints<M>(&hist[np * e], np);
+              r.materialFailed = allFailed || (erodeAt <= np && r.failedPoints >= erodeAt);
               return r;
             });
           }
@@ -576,8 +577,10 @@ void ExplicitSolver::internalForces(State& s) const {
   double dtMin = kInf;
   ControllingElement ctrl;
   int failed = 0;
+  for (BlockState& bs : s.blocks) bs.failedPoints = 0;
   for (int k = 0; k < ntask; ++k) {
     const ChunkSum& cs = chunks[k];
+    s.blocks[plan.tasks[k].block].failedPoints += cs.failedPoints;
     s.energy.internal += cs.internal;
     s.energy.hourglass += cs.hourglass;
     s.energy.damping += cs.damping;

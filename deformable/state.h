@@ -46,6 +46,11 @@ struct BlockState {
                                       ///<                                      (internalForces)
   std::vector<std::uint8_t> status;   ///< 0 live, 1 eroded, 2 inverted this step, 3 material
                                       ///< failed this step (internalForces → erosion)
+  /// Beam and shell blocks: material points with History::failed set among the elements live
+  /// in the last internalForces (those that erode after it included); 0 for solids and for
+  /// materials that cannot fail. A sensor's "has any point failed" without a scan of the
+  /// histories (cases/harness FractureMonitor::onsetReached).      (internalForces)
+  int failedPoints = 0;
 };
 
 /// The element (or fluid cavity) that sets the time step.
@@ -76,6 +81,7 @@ struct ChunkSum {
   double dtMin = 0;                                 ///< smallest element stable step [s]
   int argMin = -1;                                  ///< its element index in the block
   int failed = 0;                                   ///< elements that failed this step
+  int failedPoints = 0;  ///< failed material points of the chunk's structural elements (BlockState::failedPoints)
   double kinetic = 0, work = 0;                     ///< node sums [J]
   int nonFinite = 0;                                ///< nodes with a non-finite velocity
 };

@@ -430,12 +430,22 @@ void Skeleton::setJointAngles(int joint, const std::vector<double>& q) {
 }
 
 std::vector<double> Skeleton::jointAngles(int joint) const {
+  double q[3];
+  const int n = jointAngles(joint, q);
+  return std::vector<double>(q, q + n);
+}
+
+int Skeleton::jointAngles(int joint, double q[3]) const {
   const Impl& m = *impl_;
   const Joint& j = jointAt(m, joint);
   const SimTK::MobilizedBody& mb = m.body(j.child);
-  if (j.type == JointType::kRevolute) return {mb.getOneQ(m.state, 0)};
+  if (j.type == JointType::kRevolute) {
+    q[0] = mb.getOneQ(m.state, 0);
+    return 1;
+  }
   const BallAngles b = m.ballAngles(m.state, static_cast<std::size_t>(joint));
-  return {b.q[0], b.q[1], b.q[2]};
+  for (int i = 0; i < 3; ++i) q[i] = b.q[i];
+  return 3;
 }
 
 void Skeleton::setJointRates(int joint, const std::vector<double>& qd) {
@@ -454,13 +464,23 @@ void Skeleton::setJointRates(int joint, const std::vector<double>& qd) {
 }
 
 std::vector<double> Skeleton::jointRates(int joint) const {
+  double qd[3];
+  const int n = jointRates(joint, qd);
+  return std::vector<double>(qd, qd + n);
+}
+
+int Skeleton::jointRates(int joint, double qd_out[3]) const {
   const Impl& m = *impl_;
   const Joint& j = jointAt(m, joint);
   const SimTK::MobilizedBody& mb = m.body(j.child);
-  if (j.type == JointType::kRevolute) return {mb.getOneU(m.state, 0)};
+  if (j.type == JointType::kRevolute) {
+    qd_out[0] = mb.getOneU(m.state, 0);
+    return 1;
+  }
   const BallAngles b = m.ballAngles(m.state, static_cast<std::size_t>(joint));
   const Vec3 qd = b.N * Vec3(mb.getOneU(m.state, 0), mb.getOneU(m.state, 1), mb.getOneU(m.state, 2));
-  return {qd[0], qd[1], qd[2]};
+  for (int i = 0; i < 3; ++i) qd_out[i] = qd[i];
+  return 3;
 }
 
 void Skeleton::setUniformVelocity(const Vec3& v_G) {
@@ -682,11 +702,15 @@ Energy Skeleton::energy() const {
   if (m.options.joint_torques)
     for (std::size_t k = 0; k < m.joints.size(); ++k) {
       const Joint& j = m.joints[k];
-      const std::vector<double> q = jointAngles(static_cast<int>(k));
-      for (std::size_t i = 0; i < q.size(); ++i) e.joint_spring += jointSpringEnergy(j, j.axes[i], m.curves, q[i]);
+      double q[3];
+      const int n = jointAngles(static_cast<int>(k), q);
+      for (int i = 0; i < n; ++i)
+        e.joint_spring += jointSpringEnergy(j, j.axes[static_cast<std::size_t>(i)], m.curves, q[i]);
     }
   return e;
 }
+
+double Skeleton::kineticEnergy() const { return impl_->matter.calcKineticEnergy(impl_->state); }
 
 // ---- external forces ---------------------------------------------------------------------
 

@@ -174,9 +174,13 @@ public:
   /// Joint angles (rad) in the joint's sequence order (size 3 for ball, 1 for revolute).
   void setJointAngles(int joint, const std::vector<double>& angles_rad);
   std::vector<double> jointAngles(int joint) const;
+  /// The same into q_rad[0..n), n = the returned count (1 or 3); no allocation (per-step loops).
+  int jointAngles(int joint, double q_rad[3]) const;
   /// Joint angle rates (rad/s) in sequence order; sets the joint's generalized speeds.
   void setJointRates(int joint, const std::vector<double>& rates_rad_per_s);
   std::vector<double> jointRates(int joint) const;
+  /// The same into qd[0..n), n = the returned count (1 or 3) [rad/s]; no allocation.
+  int jointRates(int joint, double qd_rad_per_s[3]) const;
   /// Applies a named posture from a postures file (models/gebod/postures.xml); unknown names,
   /// joints or malformed entries throw InputError with file:line. Resets all joint angles to
   /// neutral first, then applies the posture's rotations.
@@ -216,7 +220,9 @@ public:
   Vec3 systemComVelocity() const;
   Vec3 linearMomentum() const;              ///< Σ m·v_com (kg·m/s), Ground
   Vec3 angularMomentumAboutCom() const;     ///< about the system COM (kg·m²/s), Ground
-  Energy energy() const;
+  Energy energy() const;  ///< no allocation
+  /// Energy::kinetic alone (Simbody's ½ uᵀM u), without the gravity and joint-spring sums [J].
+  double kineticEnergy() const;
 
   // ---- external forces --------------------------------------------------------------------
   /// One spatial force per segment (index = segment index), applied during the next step()s

@@ -95,15 +95,10 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
   const bool fe_thorax = spec.deformable.count("thorax") > 0;
 
   // What the sensors need from the body, copied before start() (HybridCase::body() is a set-up
-  // call: the body moves into the simulation at start()). The FE mesh is copied whole for the
-  // FractureMonitor (start() adds only contacts and state set-up, so the copy is the mesh run).
-  const fe::Mesh mesh0 = hc.body().mesh;
+  // call: the body moves into the simulation at start()); the rib fracture monitor is
+  // HybridCase's (hc.fractures(), after start()).
   const std::map<std::string, std::vector<int>> node_sets = hc.body().node_sets;
-  std::map<std::string, int> rib_heads;
-  for (const auto& t : hc.body().tied)
-    if (t.name.size() > 5 && t.name.compare(t.name.size() - 5, 5, "_head") == 0 && t.nodes.size() == 1)
-      rib_heads[t.name.substr(0, t.name.size() - 5)] = t.nodes.front();
-  const std::vector<double>& X0 = mesh0.X;
+  const std::vector<double> X0 = hc.body().mesh.X;
   auto nodeSet = [&](const std::string& name) -> const std::vector<int>* {
     const auto it = node_sets.find(name);
     return it == node_sets.end() || it->second.empty() ? nullptr : &it->second;
@@ -255,7 +250,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
       cs.contour_times_s.push_back(tc);
     bands.emplace_back(cs, x_start);
   }
-  FractureMonitor fractures(mesh0, x_start, rib_heads);
+  const FractureMonitor& fractures = hc.fractures();  // updated by run() after every step, rib profiles too
 
   // ---- 5. outputs ----------------------------------------------------------------------------
   std::filesystem::create_directories(spec.out_dir);
@@ -397,7 +392,6 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
       peak_defl_t = t;
     }
     for (ChestBand& b : bands) b.update(t, c.sim().feState().x);
-    fractures.update(t, c.sim().feState());
   };
   double t_rec_prev = 0.0, v_rec_prev = speed;
   bool first_record = true;
@@ -468,6 +462,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
   history.flush();
   progress.finish(hc.time(), status);
   hc.addErosionSummary(summary, status, "ballistic (hybrid)");  // erode_inverted_parts: said loudly
+  hc.addEnergyJumpSummary(summary, "ballistic (hybrid)");
   hc.addContactEventSummary(summary, "ballistic (hybrid)");  // abnormal contact steps, as the sled
 
   // ---- 7. summary ----------------------------------------------------------------------------
@@ -611,7 +606,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
     summary["responses"] = responses;
   }
   if (fractures.watchedParts() > 0) {
-    Json rf = fractures.summary(status == "completed" ? -1.0 : hc.time());
+    Json rf = hc.ribFracturesJson(status);
     rf["pmhs"] = "Bir 2004 fracture counts not in the stored sources (thesis_results.csv)";
     summary["rib_fractures"] = rf;
   }

@@ -1,6 +1,11 @@
 // costa/cases/harness/body_keys.cpp — see body_keys.h.
 #include "cases/harness/body_keys.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "cases/harness/hybrid_case.h"
 #include "src/core/error.h"
 
 namespace costa::cases {
@@ -26,6 +31,26 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.hourglass = s.text("hourglass", k.hourglass);
   k.hourglass_coefficient = s.number("hourglass_coefficient", k.hourglass_coefficient);
   k.erode_inverted_parts = s.text("erode_inverted_parts", k.erode_inverted_parts);
+  k.energy_blowup_fraction = s.number("energy_blowup_fraction", k.energy_blowup_fraction);
+  checkEnergyFraction(k.energy_blowup_fraction, "--set energy_blowup_fraction");
+  k.energy_jump_fraction = s.number("energy_jump_fraction", k.energy_jump_fraction);
+  checkEnergyFraction(k.energy_jump_fraction, "--set energy_jump_fraction");
+  if (s.has("rib_profile_times_s")) {
+    const std::string list = s.text("rib_profile_times_s", "");
+    k.rib_profile_times_s.clear();
+    std::size_t at = 0;
+    while (at < list.size()) {
+      const std::size_t comma = std::min(list.find(',', at), list.size());
+      const std::string item = list.substr(at, comma - at);
+      char* end = nullptr;
+      const double v = std::strtod(item.c_str(), &end);
+      if (item.empty() || end != item.c_str() + item.size() || !(v >= 0) || !std::isfinite(v))
+        throw InputError("--set rib_profile_times_s: expected a comma-separated list of times >= 0 s, got `" + list + "`");
+      k.rib_profile_times_s.push_back(v);
+      at = comma + 1;
+    }
+    std::sort(k.rib_profile_times_s.begin(), k.rib_profile_times_s.end());
+  }
   // Every value is checked where the body reads it (models checkBodyOptions, checkOrganOptions);
   // the messages name the --set key.
   models::BodyOptions bo;
@@ -57,6 +82,11 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["hourglass"] = k.hourglass;
   into["hourglass_coefficient"] = k.hourglass_coefficient;
   into["erode_inverted_parts"] = k.erode_inverted_parts;
+  // JSON has no infinity: a disabled check is echoed as the string "inf".
+  auto fraction = [](double x) { return std::isfinite(x) ? Json(x) : Json("inf"); };
+  into["energy_blowup_fraction"] = fraction(k.energy_blowup_fraction);
+  into["energy_jump_fraction"] = fraction(k.energy_jump_fraction);
+  into["rib_profile_times_s"] = k.rib_profile_times_s;
 }
 
 Json hybridBodyKeysJson(const HybridBodyKeys& k) {

@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cases/harness/options.h"
 #include "models/body/hybrid_body.h"
@@ -56,6 +57,15 @@ struct HybridBodyKeys {
   /// (default): nothing erodes for inversion. The names are checked against the body's parts when
   /// the body is built (InputError listing them).
   std::string erode_inverted_parts;
+  /// HybridCaseOptions::energy_blowup_fraction (hybrid_case.h, not a BodyOptions field): the
+  /// whole-system energy blow-up stop at this fraction of the energy scale; inf or 0 disables.
+  double energy_blowup_fraction = 0.1;
+  /// HybridCaseOptions::energy_jump_fraction: one record interval's energy creation kept as an
+  /// `energy_jumps` entry above this fraction of the energy scale; inf or 0: none.
+  double energy_jump_fraction = 0.01;
+  /// HybridCaseOptions::rib_profile_times_s: `--set rib_profile_times_s=T1,T2,...` [s, >= 0],
+  /// extra rib profiles (rib_profile_<T ms>ms.csv); sorted when read.
+  std::vector<double> rib_profile_times_s;
 };
 
 /// Reads the keys from `s` into `keys` (absent: the value already there). `shoulder_fe_bones`
@@ -69,7 +79,9 @@ struct HybridBodyKeys {
 /// piecewise_linear_plasticity | plasticity_kindig_section | plasticity_kindig_failure,
 /// rib_failure_stress_Pa or cartilage_E_Pa < 0, sternocostal other than compliant | rigid,
 /// hourglass other than part | viscous | stiffness | shear_stiffness, hourglass_coefficient
-/// outside [0, 1], or (Settings) a value of the wrong type.
+/// outside [0, 1], energy_blowup_fraction or energy_jump_fraction negative or NaN,
+/// rib_profile_times_s not a comma-separated list of times >= 0, or (Settings) a value of the
+/// wrong type.
 void readHybridBodyKeys(Settings& s, HybridBodyKeys& keys);
 
 /// Adds the keys to the JSON object `into` (summary.json and its "settings"); shoulder_fe_bones

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -53,8 +54,29 @@ std::vector<std::string> erodeInvertedPartList(const std::string& list) {
   return out;
 }
 
+void checkEnergyFraction(double x, const std::string& key) {
+  if (!(x >= 0.0))
+    throw InputError(key + ": expected a fraction >= 0 of the energy scale (0 or inf: off), got " + std::to_string(x));
+}
+
+std::string EnergyJump::describe() const {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "t = %.6f s: energy created %.6g J since t = %.6f s (%.3g %% of the energy scale %.6g J); "
+                "part '%s' grew most (+%.6g J)", t_s, jump_J, since_s, 100.0 * jump_J / scale_J, scale_J, part.c_str(),
+                part_growth_J);
+  std::string out = buf;
+  if (element_id >= 0) out += ", its element " + std::to_string(element_id) + " most";
+  return out;
+}
+
 HybridCase::HybridCase(const HybridCaseOptions& options) : options_(options) {
   options_.coupling.clear_external_forces = false;  // the rigid stage fills the buffer first
+  checkEnergyFraction(options_.energy_blowup_fraction, "hybrid case: energy_blowup_fraction");
+  checkEnergyFraction(options_.energy_jump_fraction, "hybrid case: energy_jump_fraction");
+  for (const double t : options_.rib_profile_times_s)
+    if (!(t >= 0) || !std::isfinite(t))
+      throw InputError("hybrid case: rib_profile_times_s: expected times >= 0 s, got " + std::to_string(t));
+  std::sort(options_.rib_profile_times_s.begin(), options_.rib_profile_times_s.end());
   std::filesystem::create_directories(options_.out_dir);
   body_ = std::make_unique<models::HybridBody>(models::buildHybridBody(options_.body, options_.out_dir + "/body"));
   if (options_.dt_safety > 0) {
@@ -378,6 +400,262 @@ void HybridCase::start(const RigidLawFor& law_for) {
     b->obstacle_velocity_m_per_s.assign(obstacles_.size(), Vec3::Zero());
   }
   takeStepBalance();
+  // Rib fractures: the rib and sternum beams, positions at t = 0 of the started simulation, each
+  // rib's head from the body's `<rib>_head` tie.
+  {
+    std::map<std::string, int> rib_heads;
+    for (const auto& t : bsim_->body().tied)
+      if (t.name.size() > 5 && t.name.compare(t.name.size() - 5, 5, "_head") == 0 && t.nodes.size() == 1)
+        rib_heads[t.name.substr(0, t.name.size() - 5)] = t.nodes.front();
+    fractures_ = std::make_unique<FractureMonitor>(*mesh_, bsim_->sim().feState().x, rib_heads);
+  }
+  // The energy checkpoints: both at t = 0.
+  takeSnapshot(snap_older_);
+  takeSnapshot(snap_newer_);
+  takeSnapshot(snap_now_);
+}
+
+const FractureMonitor& HybridCase::fractures() const {
+  if (!fractures_) throw InputError("hybrid case: fractures() before start()");
+  return *fractures_;
+}
+FractureMonitor& HybridCase::fractures() {
+  if (!fractures_) throw InputError("hybrid case: fractures() before start()");
+  return *fractures_;
+}
+
+void HybridCase::updateFractures() {
+  FractureMonitor& f = fractures();
+  const fe::State& st = sim().feState();
+  const double t = st.time;
+  f.update(t, st);
+  if (f.watchedParts() == 0) return;
+  // Rib profiles (FractureMonitor::writeProfile): at the fracture onset (the solver's count of
+  // failed section points, fe::BlockState::failedPoints: no scan), the first erosion and the
+  // requested times.
+  auto write = [&](const std::string& name) {
+    f.writeProfile(options_.out_dir + "/" + name, t, st);
+    profiles_written_.push_back(name);
+  };
+  if (!profile_onset_done_ && f.onsetReached(t, st)) {
+    write("rib_profile_onset.csv");
+    profile_onset_done_ = true;
+  }
+  if (!profile_erosion_done_ && !f.events().empty()) {
+    write("rib_profile_first_erosion.csv");
+    profile_erosion_done_ = true;
+  }
+  const std::vector<double>& times = options_.rib_profile_times_s;
+  while (next_profile_ < times.size() && t >= times[next_profile_]) {
+    char name[64];
+    std::snprintf(name, sizeof name, "rib_profile_%.2fms.csv", 1e3 * times[next_profile_]);
+    write(name);
+    ++next_profile_;
+  }
+}
+
+Json HybridCase::ribFracturesJson(const std::string& status) const {
+  const FractureMonitor& f = fractures();
+  Json rf = f.summary(status == "completed" ? -1.0 : time());
+  if (f.onsetTime_s() >= 0) {
+    rf["onset_time_s"] = f.onsetTime_s();
+    rf["onset_definition"] = "first failed section point of any rib beam (before its element erodes); "
+                             "rib_profile_onset.csv holds every rib Gauss point's resultants then";
+  }
+  rf["rib_profiles"] = profiles_written_;
+  return rf;
+}
+
+// ---- energy blow-up stop and energy-jump record -------------------------------------------
+
+std::string HybridCase::snapshotPartName(std::size_t i) const {
+  const std::size_t np = mesh_->parts.size(), nc = mesh_->fluidCavities.size();
+  if (i < np) return mesh_->parts[i].name;
+  if (i < np + nc) return "fluid cavity " + mesh_->fluidCavities[i - np].name;
+  return "skeleton (rigid links and free obstacles: kinetic + gravity + joint springs)";
+}
+
+void HybridCase::takeSnapshot(EnergySnapshot& s) {
+  partEnergies(snap_pe_);
+  const std::size_t np = snap_pe_.kinetic.size(), nc = snap_pe_.cavity_energy.size();
+  s.part.resize(np + nc + 1);
+  for (std::size_t p = 0; p < np; ++p)
+    s.part[p] = snap_pe_.kinetic[p] + snap_pe_.internal[p] + snap_pe_.hourglass[p] + snap_pe_.damping[p];
+  for (std::size_t c = 0; c < nc; ++c) s.part[np + c] = snap_pe_.cavity_energy[c];
+  s.part[np + nc] = balance_.energy.rigid_kinetic + balance_.energy.rigid_potential;
+  const fe::State& st = sim().feState();
+  s.element.resize(st.blocks.size());
+  for (std::size_t b = 0; b < st.blocks.size(); ++b) {
+    const fe::BlockState& bs = st.blocks[b];
+    std::vector<double>& el = s.element[b];
+    el.resize(bs.internalEnergy.size());
+    for (std::size_t e = 0; e < el.size(); ++e)
+      el[e] = bs.internalEnergy[e] + bs.hourglassEnergy[e] + (bs.dampingEnergy.empty() ? 0.0 : bs.dampingEnergy[e]);
+  }
+  s.t = time();
+  s.residual_J = balance_.residual_J;
+  s.taken = true;
+}
+
+void HybridCase::largestGrowth(const EnergySnapshot& from, const EnergySnapshot& to, int& part, double& growth,
+                               int& block, int& element) const {
+  part = block = element = -1;
+  growth = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < to.part.size(); ++i) {
+    const double g = to.part[i] - (i < from.part.size() ? from.part[i] : 0.0);
+    if (g > growth) {
+      growth = g;
+      part = static_cast<int>(i);
+    }
+  }
+  if (part < 0 || static_cast<std::size_t>(part) >= mesh_->parts.size()) return;
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::size_t b = 0; b < mesh_->blocks.size() && b < to.element.size(); ++b) {
+    if (mesh_->blocks[b].part != part) continue;
+    const std::vector<double>& now = to.element[b];
+    const std::vector<double>* was = b < from.element.size() ? &from.element[b] : nullptr;
+    for (std::size_t e = 0; e < now.size(); ++e) {
+      const double g = now[e] - (was && e < was->size() ? (*was)[e] : 0.0);
+      if (g > best) {
+        best = g;
+        block = static_cast<int>(b);
+        element = static_cast<int>(e);
+      }
+    }
+  }
+}
+
+double HybridCase::energyScale() const {
+  const couplings::CoupledEnergy& e = balance_.energy;
+  return std::max({e.initial + std::fabs(e.external_work + e.contact),
+                   e.total() + e.contact_elastic + e.contact_dissipated + balance_.joint_damping_J, kinetic_max_J_,
+                   1e-12});
+}
+
+void HybridCase::energyCheckpoint() {
+  if (!started_) throw InputError("hybrid case: energyCheckpoint() before start()");
+  takeSnapshot(snap_now_);
+  const double f = options_.energy_jump_fraction;
+  if (f > 0 && std::isfinite(f) && snap_newer_.taken) {
+    const double jump = snap_now_.residual_J - snap_newer_.residual_J, S = energyScale();
+    if (jump > f * S) {
+      ++jump_count_;
+      if (jumps_.size() < 20) {
+        EnergyJump j;
+        j.t_s = snap_now_.t;
+        j.since_s = snap_newer_.t;
+        j.jump_J = jump;
+        j.scale_J = S;
+        int part, block, element;
+        largestGrowth(snap_newer_, snap_now_, part, j.part_growth_J, block, element);
+        j.part = part >= 0 ? snapshotPartName(static_cast<std::size_t>(part)) : "";
+        if (block >= 0) j.element_id = mesh_->blocks[static_cast<std::size_t>(block)].elementIds[static_cast<std::size_t>(element)];
+        jumps_.push_back(std::move(j));
+      }
+    }
+  }
+  // older <- newer <- now (the vectors swap their buffers: no allocation).
+  std::swap(snap_older_, snap_newer_);
+  std::swap(snap_newer_, snap_now_);
+}
+
+std::string HybridCase::checkEnergyBlowup() {
+  if (!started_) throw InputError("hybrid case: checkEnergyBlowup() before start()");
+  const double f = options_.energy_blowup_fraction;
+  if (!(f > 0) || !std::isfinite(f)) return "";
+  const StepBalance& b = balance_;
+  const double S = energyScale();
+  if (!(b.residual_J > f * S)) return "";
+  // Diagnosis: the part whose energy grew most since the older checkpoint (one to two record
+  // intervals back), and in it the element whose energy grew most.
+  takeSnapshot(snap_now_);
+  int part, block, element;
+  double growth;
+  largestGrowth(snap_older_, snap_now_, part, growth, block, element);
+  const couplings::CoupledEnergy& e = b.energy;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "energy blow-up: energy created %.6g J (the residual of the whole-system balance, "
+                "HybridCase::energyResidual) > energy_blowup_fraction %.3g x energy scale %.6g J = %.6g J "
+                "(E0 %.6g J, FE kinetic %.6g, FE internal %.6g, rigid kinetic %.6g, rigid potential %.6g, "
+                "external work %.6g, contact work %.6g J); ",
+                b.residual_J, f, S, f * S, e.initial, e.fe_kinetic, e.fe_internal, e.rigid_kinetic, e.rigid_potential,
+                e.external_work, e.contact);
+  std::string msg = buf;
+  if (part >= 0) {
+    std::snprintf(buf, sizeof buf, "part '%s' grew most: %+.6g J since t = %.6f s", snapshotPartName(static_cast<std::size_t>(part)).c_str(),
+                  growth, snap_older_.t);
+    msg += buf;
+    const std::size_t p = static_cast<std::size_t>(part);
+    if (p < snap_pe_.kinetic.size()) {
+      std::snprintf(buf, sizeof buf, " (now kinetic %.6g, internal %.6g, hourglass %.6g, damping %.6g J; fastest node %d at %.4g m/s)",
+                    snap_pe_.kinetic[p], snap_pe_.internal[p], snap_pe_.hourglass[p], snap_pe_.damping[p],
+                    snap_pe_.max_speed_node[p], snap_pe_.max_speed[p]);
+      msg += buf;
+    }
+    if (block >= 0) {
+      const fe::ElementBlock& blk = mesh_->blocks[static_cast<std::size_t>(block)];
+      const fe::BlockState& bs = sim().feState().blocks[static_cast<std::size_t>(block)];
+      const auto ee = static_cast<std::size_t>(element);
+      std::snprintf(buf, sizeof buf, "; its element %d (%s) grew most: %+.6g J (internal %.6g, hourglass %.6g J now)",
+                    blk.elementIds[ee], fe::elementTypeName(blk.type),
+                    snap_now_.element[static_cast<std::size_t>(block)][ee] -
+                        snap_older_.element[static_cast<std::size_t>(block)][ee],
+                    bs.internalEnergy[ee], bs.hourglassEnergy[ee]);
+      msg += buf;
+      // Its largest hourglass energy (the one-point hexes' unstable mode stores or creates there).
+      int hb = -1, he = -1;
+      double hmax = -std::numeric_limits<double>::infinity();
+      for (std::size_t bb = 0; bb < mesh_->blocks.size(); ++bb) {
+        if (mesh_->blocks[bb].part != part) continue;
+        const auto& hg = sim().feState().blocks[bb].hourglassEnergy;
+        for (std::size_t k = 0; k < hg.size(); ++k)
+          if (hg[k] > hmax) {
+            hmax = hg[k];
+            hb = static_cast<int>(bb);
+            he = static_cast<int>(k);
+          }
+      }
+      if (hb >= 0 && hmax != 0.0) {
+        std::snprintf(buf, sizeof buf, "; largest hourglass energy: element %d (%.6g J)",
+                      mesh_->blocks[static_cast<std::size_t>(hb)].elementIds[static_cast<std::size_t>(he)], hmax);
+        msg += buf;
+      }
+    }
+  }
+  const fe::ControllingElement& c = sim().feState().controlling;
+  if (c.block >= 0 && c.element >= 0) {
+    const fe::ElementBlock& blk = mesh_->blocks[static_cast<std::size_t>(c.block)];
+    std::snprintf(buf, sizeof buf, "; FE controlling element: part '%s' element %d (%s), stable dt %.4g s",
+                  mesh_->parts[static_cast<std::size_t>(blk.part)].name.c_str(),
+                  blk.elementIds[static_cast<std::size_t>(c.element)], fe::elementTypeName(blk.type), c.dt);
+    msg += buf;
+  }
+  return msg + "; the run is unstable (time step, material, hourglass or contact)";
+}
+
+void HybridCase::addEnergyJumpSummary(Json& summary, const std::string& who) const {
+  Json list = Json::array();
+  for (const EnergyJump& j : jumps_)
+    list.push_back({{"time_s", j.t_s}, {"since_s", j.since_s}, {"energy_created_J", j.jump_J},
+                    {"energy_scale_J", j.scale_J}, {"part", j.part}, {"part_growth_J", j.part_growth_J},
+                    {"element_id", j.element_id >= 0 ? Json(j.element_id) : Json(nullptr)},
+                    {"describe", j.describe()}});
+  auto fraction = [](double x) { return std::isfinite(x) ? Json(x) : Json("inf"); };
+  summary["energy_jumps"] = Json{
+      {"count", jump_count_},
+      {"jumps", list},
+      {"energy_jump_fraction", fraction(options_.energy_jump_fraction)},
+      {"energy_blowup_fraction", fraction(options_.energy_blowup_fraction)},
+      {"definition",
+       "cases/harness/hybrid_case.h HybridCaseOptions::energy_jump_fraction: a record interval over which the "
+       "whole-system balance residual (HybridCase::energyResidual, energy created) grew by more than that fraction "
+       "of the energy scale S = max(E0 + |W + W_c|, E + sum 1/2 k d^2 + D_c + D_joint, K_max); part = the FE part, "
+       "fluid cavity or skeleton whose energy (kinetic + internal + hourglass + damping) grew most over it; the "
+       "first 20 kept. The run stops (status failed: energy blow-up) when the residual exceeds "
+       "energy_blowup_fraction x S"}};
+  for (std::size_t i = 0; i < jumps_.size() && i < 5; ++i)
+    std::fprintf(stderr, "%s: energy jump: %s\n", who.c_str(), jumps_[i].describe().c_str());
 }
 
 bool StepBalance::finite() const {
@@ -408,6 +686,7 @@ bool HybridCase::takeStepBalance() {
   }
   if (!b.finite()) return false;
   std::swap(balance_, balance_next_);  // vectors swap their buffers: no allocation
+  kinetic_max_J_ = std::max(kinetic_max_J_, balance_.energy.fe_kinetic + balance_.energy.rigid_kinetic);
   return true;
 }
 
@@ -454,9 +733,11 @@ void HybridCase::step(const PreStep& pre_step) {
   {
     const auto& joints = skel_->joints();
     const auto& curves = skel_->jointCurves();
-    for (std::size_t j = 0; j < joints.size(); ++j)
-      for (const double w : skel_->jointRates(static_cast<int>(j)))
-        damper_power_W += rigid::jointDampingTorque(joints[j], curves, w) * w;
+    double qd[3];
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      const int n = skel_->jointRates(static_cast<int>(j), qd);  // no allocation
+      for (int i = 0; i < n; ++i) damper_power_W += rigid::jointDampingTorque(joints[j], curves, qd[i]) * qd[i];
+    }
   }
   const double t0 = s.time();
   const double dt_half_before = s.feState().dtPrevious;  // dt^{n−½} (0 before the first step)
@@ -481,14 +762,20 @@ std::string HybridCase::run(double end_time_s, double output_interval_s, const R
     while (true) {
       const double t = time();
       const bool last = t >= end_time_s - 1e-12;
-      if (t >= next_output - 1e-12 || last) {
+      const bool recorded = t >= next_output - 1e-12 || last;
+      bool pe_row = false;  // a part_energies.csv row written at this state
+      if (recorded) {
         while (next_output <= t + 1e-12) next_output += output_interval_s;
         if (record) record(*this, t);
-        if (pe_writer_ && !(pe_dt > 0)) writePartEnergies();
+        if (pe_writer_ && !(pe_dt > 0)) {
+          writePartEnergies();
+          pe_row = true;
+        }
       }
       if (pe_writer_ && pe_dt > 0 && (steps_ == 0 || t >= next_pe - 1e-12 || last)) {
         while (next_pe <= t + 1e-12) next_pe += pe_dt;
         writePartEnergies();
+        pe_row = true;
       }
       // The balance of the state reached (body momentum, energies, impulses, free obstacles'
       // velocities): a non-finite term is a non-finite state, and the step that made it is not
@@ -497,8 +784,18 @@ std::string HybridCase::run(double end_time_s, double output_interval_s, const R
         status = "failed: non-finite state at t = " + fixed6(t) + " s";
         break;
       }
+      if (recorded) energyCheckpoint();  // the energy-jump record and the blow-up diagnosis
+      // Energy blow-up (HybridCaseOptions::energy_blowup_fraction): the state is complete (its
+      // balance is kept) but the run stops, its part energies written for the diagnosis.
+      const std::string blowup = checkEnergyBlowup();
+      if (!blowup.empty()) {
+        status = "failed at t = " + fixed6(t) + " s: " + blowup;
+        if (pe_writer_ && !pe_row) writePartEnergies();
+        break;
+      }
       if (last) break;
       step(pre_step);
+      updateFractures();
       if (progress) progress(time());
     }
   } catch (const InputError&) {
@@ -552,7 +849,7 @@ Vec3 HybridCase::bodyMomentum() const {
 }
 
 double HybridCase::bodyKineticEnergy() const {
-  double T = skel_->energy().kinetic;
+  double T = skel_->kineticEnergy();  // not energy(): no gravity and joint-spring sums
   for (int i = n_body_links_; i < skel_->segmentCount(); ++i) {  // free obstacles (translation)
     const Vec3 v = skel_->comVelocity(i);
     T -= 0.5 * skel_->segments()[static_cast<std::size_t>(i)].mass_kg * v.squaredNorm();

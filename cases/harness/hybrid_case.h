@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "cases/harness/body_keys.h"
+#include "cases/harness/sensors.h"
 #include "models/body/hybrid_body.h"
 #include "rigid/contact/contact_model.h"
 #include "src/core/json_file.h"
@@ -75,6 +76,51 @@ struct HybridCaseOptions {
   /// (fe::SolverOptions::erodeInvertedParts; the key erode_inverted_parts of HybridBodyKeys).
   /// Empty (default): none. An unknown name is an InputError naming the key and listing the parts.
   std::vector<std::string> erode_inverted_parts;
+  /// ENERGY BLOW-UP STOP (run()): the run stops, status "failed at t = T s: energy blow-up: ...",
+  /// when the energy created, the whole-system balance residual R = energyResidual() [J] (FE +
+  /// Simbody + contacts + joint dampers; > 0: energy that no term accounts for), exceeds this
+  /// fraction of the system energy scale
+  ///   S = max(E₀ + |W + W_c|, E + Σ½kδ² + D_c, K_max)   [J]
+  /// (CoupledEnergy::springErrorFraction's scale, the one the pendulum reports its error on,
+  /// floored by K_max, the largest FE + rigid kinetic energy reached so far, so that a gravity
+  /// potential near its zero cannot shrink it). Checked after every step (R is taken for
+  /// lastCompleteStep anyway). The diagnosis names the part whose energy grew most since the
+  /// checkpoint one to two output intervals back (FE parts, fluid cavities, the rigid
+  /// skeleton), its element whose energy grew most, its largest-hourglass element, its fastest
+  /// node, and the FE controlling element. Default 0.1: the valid hybrid runs of the README
+  /// stay below 2 % (pendulum 0.03–1.9 %, wsu sled ≤ 0.22 % of KE0, the case tests accept
+  /// < 3–5 %), the known blow-ups went far past it (nhtsa scapula contact 325 %, viano-thorax
+  /// 66 %, the wsu left lung ~5× KE0): ten per cent of the energy present created from nothing
+  /// leaves no result worth keeping. The FE solver's own check (fe::SolverOptions::
+  /// energyBlowupFraction, 0.5) sees the FE alone, whose coupling work hides what the coupled
+  /// system created. +inf or 0: disabled. Negative or NaN: InputError (checkEnergyBlowupFraction).
+  double energy_blowup_fraction = 0.1;
+  /// ENERGY JUMP RECORD (not a stop): at each record of run(), a growth of R since the previous
+  /// record larger than this fraction of S is kept as an EnergyJump (energyJumps(), summary
+  /// "energy_jumps"), naming the part whose energy grew most. 0.01 = 1 %, as the coupling's
+  /// ContactEvent (energy_jump_fraction). +inf or 0: none recorded.
+  double energy_jump_fraction = 0.01;
+  /// Rib profiles (FractureMonitor::writeProfile, written by run() when the body has watched
+  /// rib beams): rib_profile_onset.csv at the fracture onset (first failed section point),
+  /// rib_profile_first_erosion.csv at the first eroded rib/sternum element, and
+  /// rib_profile_<T in ms, 2 decimals>ms.csv at the first step at or after each of these times [s].
+  std::vector<double> rib_profile_times_s;
+};
+
+/// InputError naming `key` unless x is a fraction the energy checks take: >= 0 or +inf (0 and
+/// +inf disable).
+void checkEnergyFraction(double x, const std::string& key);
+
+/// One sample's energy creation (HybridCaseOptions::energy_jump_fraction).
+struct EnergyJump {
+  double t_s = 0;           ///< the record at which it was seen [s]
+  double since_s = 0;       ///< the record before [s]
+  double jump_J = 0;        ///< growth of the residual R over that sample [J]
+  double scale_J = 0;       ///< S at t_s [J]
+  std::string part;         ///< the part whose energy grew most over the sample
+  double part_growth_J = 0; ///< its growth [J]
+  int element_id = -1;      ///< FE parts: its element whose energy grew most (user id; −1 none)
+  std::string describe() const;
 };
 
 /// Energies of the FE parts, the fluid cavities and the coupling interfaces at one instant
@@ -154,6 +200,9 @@ HybridCaseOptions hybridCaseOptions(const CaseSpec& spec, const std::string& pos
   o.body = hybridBodyOptions(spec, posture, postures_file);
   o.out_dir = out_dir;
   o.erode_inverted_parts = erodeInvertedPartList(spec.erode_inverted_parts);
+  o.energy_blowup_fraction = spec.energy_blowup_fraction;
+  o.energy_jump_fraction = spec.energy_jump_fraction;
+  o.rib_profile_times_s = spec.rib_profile_times_s;
   return o;
 }
 
@@ -240,9 +289,12 @@ public:
   void step(const PreStep& pre_step = {});
   /// Steps to end_time calling `record` at t = 0, every output_interval and at the end, and
   /// `progress` (may be empty) after each step. Returns "completed", or "failed ...: reason"
-  /// (a non-finite state — a non-finite StepBalance term or obstacle 0's force — or a
-  /// solver/coupling exception; InputError is rethrown). Before every step (and at the end) it
-  /// takes the StepBalance of the state reached (lastCompleteStep).
+  /// (a non-finite state — a non-finite StepBalance term or obstacle 0's force —, an energy
+  /// blow-up (HybridCaseOptions::energy_blowup_fraction; the StepBalance of the state that
+  /// showed it is kept, and a part_energies.csv row written for it), or a solver/coupling
+  /// exception; InputError is rethrown). Before every step (and at the end) it takes the
+  /// StepBalance of the state reached (lastCompleteStep). After every step, before `progress`,
+  /// it updates fractures() and writes the rib profiles (HybridCaseOptions::rib_profile_times_s).
   std::string run(double end_time_s, double output_interval_s, const Record& record,
                   const PreStep& pre_step = {}, const std::function<void(double)>& progress = {});
   /// The balance terms at the last complete step whose terms were all finite: after a
@@ -253,6 +305,31 @@ public:
   /// Takes the StepBalance of the current state; it becomes lastCompleteStep() when finite.
   /// Returns whether it was. No allocation (the per-obstacle vectors are sized at start()).
   bool takeStepBalance();
+  /// The energy blow-up check of run() on lastCompleteStep(): "" or the diagnosis
+  /// ("energy blow-up: energy created ... ; part '...' grew most ..."). A loop of your own calls
+  /// it after takeStepBalance().
+  std::string checkEnergyBlowup();
+  /// S of HybridCaseOptions::energy_blowup_fraction for lastCompleteStep() [J].
+  double energyScale() const;
+  /// Takes a part-energy checkpoint (run() does at every record): the blow-up diagnosis and the
+  /// energy-jump record compare with the checkpoint before. No allocation after the first.
+  void energyCheckpoint();
+  const std::vector<EnergyJump>& energyJumps() const { return jumps_; }
+  long energyJumpCount() const { return jump_count_; }
+  /// summary["energy_jumps"]: count, the first 20 jumps, their definition; the first 5 on stderr
+  /// after `who`.
+  void addEnergyJumpSummary(Json& summary, const std::string& who) const;
+  /// The rib fracture monitor on the body's rib and sternum beams (cases/harness/sensors.h;
+  /// positions at t = 0 of the started simulation, rib heads from the body's `<rib>_head` ties),
+  /// updated by run() after every step. After start().
+  const FractureMonitor& fractures() const;
+  FractureMonitor& fractures();
+  /// FractureMonitor::summary(stopped_at) for `status` + onset_time_s and the rib profile files
+  /// written (rib_profiles), the block every hybrid case writes as summary["rib_fractures"].
+  Json ribFracturesJson(const std::string& status) const;
+  /// After each step of run(): fractures().update, then the rib profiles due (public for a loop
+  /// of your own).
+  void updateFractures();
   double time() const;
   long steps() const { return steps_; }
   couplings::CoupledSimulation& sim();
@@ -358,6 +435,30 @@ private:
   double last_dt_avg_ = 0;
   mutable PartEnergies pe_;
   StepBalance balance_, balance_next_;  // lastCompleteStep(), and the one being taken
+  // Energy blow-up check and jump record: the largest kinetic energy seen; per-part energy
+  // (FE parts, cavities, skeleton) and per-element energy at the last two checkpoints.
+  double kinetic_max_J_ = 0;
+  struct EnergySnapshot {
+    double t = 0, residual_J = 0;
+    bool taken = false;
+    std::vector<double> part;                  // FE parts, then cavities, then the skeleton [J]
+    std::vector<std::vector<double>> element;  // per block, per element: internal + hourglass + damping [J]
+  };
+  EnergySnapshot snap_older_, snap_newer_, snap_now_;
+  PartEnergies snap_pe_;
+  void takeSnapshot(EnergySnapshot& s);
+  std::string snapshotPartName(std::size_t i) const;
+  /// The part (snapshot index) whose energy grew most from `from` to `to`, its growth, and in it
+  /// the element (block, index) whose energy grew most.
+  void largestGrowth(const EnergySnapshot& from, const EnergySnapshot& to, int& part, double& growth, int& block,
+                     int& element) const;
+  std::vector<EnergyJump> jumps_;
+  long jump_count_ = 0;
+  // Rib fractures and profiles.
+  std::unique_ptr<FractureMonitor> fractures_;
+  bool profile_onset_done_ = false, profile_erosion_done_ = false;
+  std::size_t next_profile_ = 0;
+  std::vector<std::string> profiles_written_;
   std::unique_ptr<TimeHistoryWriter> pe_writer_;
   std::vector<double> pe_row_;
 };

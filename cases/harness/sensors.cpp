@@ -408,19 +408,11 @@ struct HasPlastic<H, std::void_t<decltype(std::declval<const H&>().plastic_strai
 
 bool FractureMonitor::onsetReached(double t, const fe::State& state) {
   if (onset_s_ >= 0) return true;
+  // The solver counts the failed section points of every beam block in its element pass
+  // (fe::BlockState::failedPoints): one integer per watched rib, no scan of the histories.
   for (const Watched& w : parts_) {
     if (w.rib == 0) continue;  // ribs only (the sternum parts are not a rib fracture)
-    const bool any = std::visit(
-        [](const auto& v) {
-          using H = typename std::decay_t<decltype(v)>::value_type;
-          if constexpr (HasFailed<H>::value) {
-            for (const auto& h : v)
-              if (h.failed) return true;
-          }
-          return false;
-        },
-        state.blocks[static_cast<std::size_t>(w.block)].history);
-    if (any) {
+    if (state.blocks[static_cast<std::size_t>(w.block)].failedPoints > 0) {
       onset_s_ = t;
       return true;
     }

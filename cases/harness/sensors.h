@@ -249,8 +249,10 @@ public:
 
   /// Fracture ONSET (before any element erodes): true once a section point of a watched beam has
   /// failed (its material's History::failed: σ₁ ≥ σ_f of ElasticFailure, ε̄ᵖ ≥ FAIL of
-  /// PiecewiseLinearPlasticity). Scans the watched blocks' point histories until the first
-  /// failed point is found, then returns true at once (no scan). `t` [s] is kept as onsetTime_s().
+  /// PiecewiseLinearPlasticity), read from the solver's per-block count of failed points of the
+  /// last element pass (fe::BlockState::failedPoints; no scan of the histories: one integer per
+  /// rib). Once true it stays true. `t` [s] is kept as onsetTime_s(). A State whose histories
+  /// were edited by hand (not by ExplicitSolver::internalForces) has a count of 0.
   bool onsetReached(double t, const fe::State& state);
   double onsetTime_s() const { return onset_s_; }
   /// A diagnostic of where a rib is loaded: writes `path` (CSV, one row per Gauss point of every

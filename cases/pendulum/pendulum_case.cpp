@@ -692,11 +692,8 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
       }
   const std::size_t n_samples = static_cast<std::size_t>(spec.end_time_s / spec.output_interval_s) + 4;
   for (Mount& m : mounts) m.acc.reserve(n_samples);
-  std::map<std::string, int> rib_heads;
-  for (const auto& t : hb.tied)
-    if (t.name.size() > 5 && t.name.compare(t.name.size() - 5, 5, "_head") == 0 && t.nodes.size() == 1)
-      rib_heads[t.name.substr(0, t.name.size() - 5)] = t.nodes.front();
-  FractureMonitor fractures(hb.mesh, X0, rib_heads);
+  // Rib fractures and rib profiles: HybridCase's monitor (updated after every step by run()).
+  const FractureMonitor& fractures = hc.fractures();
   // Skeletal deflection (sensors.h SternumSpineGauge), frontal set-ups: the sternum node nearest
   // the impact axis against the thoracic vertebra nearest it in height (the Lobdell corridor's
   // abscissa; a chest band on the skin reads the total deflection, the skin included).
@@ -908,30 +905,9 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
     f.torque_G = Vec3::Zero();
     v_prev = v_imp;
   };
-  bool profile_onset_done = false, profile_erosion_done = false;
-  std::size_t next_profile = 0;
   auto after_step = [&](double t) {
     if (hc.steps() == 1) first_touch.dt0_s = t;  // the penalty's dt₀ (couplings: the first step)
     drive_impulse += F_drive.dot(d) * (t - t_step_start);
-    fractures.update(t, sim.feState());
-    if (fractures.watchedParts() > 0) {
-      // Rib profiles (FractureMonitor::writeProfile): at the fracture onset, the first erosion and
-      // the requested times.
-      if (!profile_onset_done && fractures.onsetReached(t, sim.feState())) {
-        fractures.writeProfile(spec.out_dir + "/rib_profile_onset.csv", t, sim.feState());
-        profile_onset_done = true;
-      }
-      if (!profile_erosion_done && !fractures.events().empty()) {
-        fractures.writeProfile(spec.out_dir + "/rib_profile_first_erosion.csv", t, sim.feState());
-        profile_erosion_done = true;
-      }
-      while (next_profile < spec.rib_profile_times_s.size() && t >= spec.rib_profile_times_s[next_profile]) {
-        char name[64];
-        std::snprintf(name, sizeof name, "/rib_profile_%.2fms.csv", 1e3 * spec.rib_profile_times_s[next_profile]);
-        fractures.writeProfile(spec.out_dir + name, t, sim.feState());
-        ++next_profile;
-      }
-    }
     progress.update(t);
     if (hc.steps() % 2000 == 0) writeSummary("running", t, hc.steps());
   };
@@ -941,6 +917,7 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
   progress.finish(hc.time(), status);
   hc.addErosionSummary(summary, status, "pendulum (hybrid)");  // erode_inverted_parts: said loudly
   hc.addContactEventSummary(summary, "pendulum (hybrid)");  // abnormal contact steps, as the sled
+  hc.addEnergyJumpSummary(summary, "pendulum (hybrid)");    // one sample's energy creation
   // Impulse and energy at the last complete step (the end, or the step before a stop).
   const StepBalance& last = hc.lastCompleteStep();
   const couplings::CoupledEnergy& e = last.energy;
@@ -1073,14 +1050,9 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
                        "Kroell's impactor-to-spine film deflection less the skin; this is what the Lobdell corridor "
                        "rates). The chest band (chest_deflection) reads the skin, i.e. the total deflection"}};
   if (fractures.watchedParts() > 0) {
-    Json rf = fractures.summary(status == "completed" ? -1.0 : sim.time());
+    Json rf = hc.ribFracturesJson(status);
     const Json pmhs = pmhsRibFractures(setup.name);
     for (const auto& [k, v] : pmhs.items()) rf[k] = v;
-    if (fractures.onsetTime_s() >= 0) {
-      rf["onset_time_s"] = fractures.onsetTime_s();
-      rf["onset_definition"] = "first failed section point of any rib beam (before its element erodes); "
-                               "rib_profile_onset.csv holds every rib Gauss point's resultants then";
-    }
     summary["rib_fractures"] = rf;
   }
   summary["rated_deflection"] = k_skeletal_spine >= 0 ? "skeletal_deflection (sternum to spine)"
@@ -1128,22 +1100,6 @@ void readPendulumSettings(Settings& s, PendulumSpec& spec) {
   spec.accelerometer_radius_m = s.number("accelerometer_radius_m", spec.accelerometer_radius_m);
   spec.contour_interval_s = s.number("contour_interval_s", spec.contour_interval_s);
   spec.first_touch_trace_s = s.number("first_touch_trace_s", spec.first_touch_trace_s);
-  {
-    const std::string list = s.text("rib_profile_times_s", "");
-    spec.rib_profile_times_s.clear();
-    std::size_t at = 0;
-    while (at < list.size()) {
-      const std::size_t comma = std::min(list.find(',', at), list.size());
-      const std::string item = list.substr(at, comma - at);
-      char* end = nullptr;
-      const double v = std::strtod(item.c_str(), &end);
-      if (item.empty() || end != item.c_str() + item.size() || !(v >= 0) || !std::isfinite(v))
-        throw InputError("--set rib_profile_times_s: expected a comma-separated list of times >= 0 s, got `" + list + "`");
-      spec.rib_profile_times_s.push_back(v);
-      at = comma + 1;
-    }
-    std::sort(spec.rib_profile_times_s.begin(), spec.rib_profile_times_s.end());
-  }
   if (!(spec.first_touch_trace_s >= 0)) throw InputError("--set first_touch_trace_s: expected >= 0 s");
   if (!(spec.tti_age_years >= 0)) throw InputError("--set tti_age_years: expected >= 0 years");
   if (!(spec.tti_mass_kg > 0)) throw InputError("--set tti_mass_kg: expected > 0 kg");

@@ -77,12 +77,7 @@ struct PendulumSpec : HybridBodyKeys {
   /// Hybrid body: first_touch.csv every FE step up to this time, and summary.json "first_touch"
   /// (the spike when the impactor meets the skin) [s]; 0: off.
   double first_touch_trace_s = 0.002;
-  /// Hybrid body with deformable ribs: rib_profile_<ms>ms.csv (FractureMonitor::writeProfile: the
-  /// section resultants and stresses at every rib Gauss point) at each of these times [s]
-  /// (`--set rib_profile_times_s=0.009,0.02`). Whatever the list, rib_profile_onset.csv is written
-  /// at the first failed rib section point and rib_profile_first_erosion.csv at the first eroded
-  /// rib element.
-  std::vector<double> rib_profile_times_s;
+  // rib_profile_times_s: a HybridBodyKeys key (cases/harness/body_keys.h), written by HybridCase.
   // Settings (--set KEY=VALUE / --config), read by readPendulumSettings:
   double dt_s = 2e-5;
   double output_interval_s = 1e-4;

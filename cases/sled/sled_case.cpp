@@ -324,11 +324,7 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
       cs.contour_times_s.push_back(tc);
     bands.emplace_back(cs, X0);
   }
-  std::map<std::string, int> rib_heads;
-  for (const auto& t : hb.tied)
-    if (t.name.size() > 5 && t.name.compare(t.name.size() - 5, 5, "_head") == 0 && t.nodes.size() == 1)
-      rib_heads[t.name.substr(0, t.name.size() - 5)] = t.nodes.front();
-  FractureMonitor fractures(hb.mesh, X0, rib_heads);
+  const FractureMonitor& fractures = hc.fractures();  // updated by run() after every step, rib profiles too
 
   // ---- outputs (the rigid run's columns) -------------------------------------------------
   static const std::vector<std::string> kGebod = {
@@ -456,15 +452,14 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
       writeSummary("running", t, c.steps());
     }
   };
-  const std::string status = hc.run(spec.end_time_s, spec.output_interval_s, record, peaks, [&](double t) {
-    fractures.update(t, hc.sim().feState());
-    progress.update(t);
-  });
+  const std::string status =
+      hc.run(spec.end_time_s, spec.output_interval_s, record, peaks, [&](double t) { progress.update(t); });
   history.flush();
   progress.finish(hc.time(), status);
   // Erosion (HybridBodyKeys::erode_inverted_parts; rib fractures erode too): said loudly.
   hc.addErosionSummary(summary, status, "sled (hybrid)");
   hc.addContactEventSummary(summary, "sled (hybrid)");
+  hc.addEnergyJumpSummary(summary, "sled (hybrid)");
   // Sensors and the thesis's results, also for a run that stopped (up to the time reached).
   summary["thesis_results"] = thesis_results;
   summary["thesis_results_file"] = thesis_file;
@@ -479,7 +474,7 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
         "upper / middle / lower bands (Table 5.4)";
   }
   if (fractures.watchedParts() > 0) {
-    Json rf = fractures.summary(status == "completed" ? -1.0 : hc.time());
+    Json rf = hc.ribFracturesJson(status);
     for (const auto& t : thesis_results)
       if (t.value("response", std::string()) == "rib fractures") {
         rf["pmhs"] = t.value("pmhs", std::string());

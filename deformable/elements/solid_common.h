@@ -105,6 +105,10 @@ struct ElementResult {
   double stableDt = 0;
   bool failed = false;  ///< non-positive or NaN volume
   bool materialFailed = false;  ///< a point's material failed: the element erodes after this step
+  /// Structural elements (beams, shells): material points whose History::failed is set after
+  /// this step (0 for materials that cannot fail, and for solids); summed into
+  /// BlockState::failedPoints.
+  int failedPoints = 0;
 };
 
 }  // namespace costa::fe

@@ -210,7 +210,8 @@ double interpolate(const Csv& h, std::size_t it, std::size_t iy, double t) {
 // thorax with organs does not run yet, README "Hybrid body model"), coarse, 3 ms (~5 s).
 TEST(BallisticHybrid, Thorax140g20msWithoutOrgansKeepsItsInvariantsAndMatchesTheReference) {
   const BallisticResult r =
-      test::runHybridBallistic("bir140-20", {"thorax"}, 0.003, outDir("hybrid_bir140-20"), {"organs=false"});
+      test::runHybridBallistic("bir140-20", {"thorax"}, 0.003, outDir("hybrid_bir140-20"),
+                               {"organs=false", "rib_profile_times_s=0.001"});
   ASSERT_EQ(r.status, "completed") << r.summary.dump(1);
   EXPECT_EQ(r.summary["organs"], false);  // the thorax without its organs
   const Json& s = r.summary;
@@ -242,6 +243,17 @@ TEST(BallisticHybrid, Thorax140g20msWithoutOrgansKeepsItsInvariantsAndMatchesThe
   EXPECT_EQ(s["chest_bands"]["rib4"]["deflection_on"], "impact axis (aim line)");
   ASSERT_TRUE(s.contains("rib_fractures"));
   EXPECT_GT(s["rib_fractures"]["watched_elements"].get<int>(), 100);
+  // Rib profiles (HybridCase, as the pendulum's): the one asked for at 1 ms, one row per Gauss point.
+  ASSERT_EQ(s["rib_fractures"]["rib_profiles"].size(), 1u) << s["rib_fractures"].dump(1);
+  EXPECT_EQ(s["rib_fractures"]["rib_profiles"][0], "rib_profile_1.00ms.csv");
+  {
+    std::ifstream prof(outDir("hybrid_bir140-20") + "/rib_profile_1.00ms.csv");
+    std::string line;
+    int lines = 0;
+    while (std::getline(prof, line)) ++lines;
+    EXPECT_GT(lines, 2 * 100) << "rib_profile_1.00ms.csv";
+  }
+  EXPECT_EQ(s["energy_jumps"]["count"].get<long>(), 0) << s["energy_jumps"].dump(1);
   // Contact resolved: penetration below the skin node spacing, >= 10 steps in the first hit.
   const Json& cr = s["contact_resolution"];
   EXPECT_LT(cr["peak_fe_penetration_m"].get<double>(), cr["skin_node_spacing_at_aim_m"].get<double>());

@@ -4,8 +4,11 @@
 // reaction on it, and that body + impactor momentum is conserved (only internal forces act).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <unistd.h>
 
 #include "cases/harness/hybrid_case.h"
@@ -199,5 +202,122 @@ TEST(HybridCase, ANonFiniteStepKeepsTheBalanceOfTheLastCompleteStep) {
   EXPECT_GT(b.obstacle_impulse_Ns[0].y(), 0.0) << "the impactor had not touched the pelvis yet";
   const Vec3 P = b.body_momentum_Ns + m_imp * b.obstacle_velocity_m_per_s[0];
   EXPECT_NEAR((P - P0).norm(), 0.0, 1e-3 * m_imp * 5.0);
+  std::filesystem::remove_all(o.out_dir);
+}
+
+namespace {
+
+/// A coarse hybrid body with a deformable pelvis moving at 1 m/s (no gravity), a free box well
+/// clear of it (it never touches), and from step `from_step` on an energy SOURCE the balance does
+/// not see: before every step the velocities of the nodes of FE part `part` are scaled by
+/// (1 + `growth`) — kinetic energy created without any force doing work (as an unstable mode
+/// does). Returns run()'s status; `part` is set to the pelvis part with the most nodes.
+std::string runWithASource(HybridCaseOptions o, long from_step, double growth, double end_s, std::string& part,
+                           HybridCase*& out, std::unique_ptr<HybridCase>& keep) {
+  o.body.resolution = "coarse";
+  o.body.deformable = {"pelvis"};
+  o.body.gravity = false;
+  keep = std::make_unique<HybridCase>(o);
+  HybridCase& hc = *keep;
+  out = &hc;
+  hc.addObstacle(freeBoxLeftOfPelvis(hc, 0.5, 0.0));
+  hc.setUniformVelocity(Vec3(1.0, 0.0, 0.0));
+  hc.start([](const std::string&, int) {
+    rigid::contact::ContactLaw law;
+    law.force_N_vs_penetration_m = LoadCurve({0.0, 0.01}, {0.0, 1e4});
+    return law;
+  });
+  const fe::Mesh& m = hc.hybridBody().mesh;
+  std::vector<std::vector<int>> nodes(m.parts.size());
+  for (const auto& blk : m.blocks)
+    for (const int nd : blk.conn) nodes[static_cast<std::size_t>(blk.part)].push_back(nd);
+  std::size_t best = 0;
+  for (std::size_t p = 0; p < nodes.size(); ++p) {
+    std::sort(nodes[p].begin(), nodes[p].end());
+    nodes[p].erase(std::unique(nodes[p].begin(), nodes[p].end()), nodes[p].end());
+    if (nodes[p].size() > nodes[best].size()) best = p;
+  }
+  part = m.parts[best].name;
+  const std::vector<int> src = nodes[best];
+  return hc.run(end_s, 1e-4, {}, [&, src](HybridCase& c) {
+    if (c.steps() < from_step) return;
+    std::vector<double>& v = c.sim().updFeState().v;
+    for (const int nd : src)
+      for (int d = 0; d < 3; ++d) v[3 * static_cast<std::size_t>(nd) + static_cast<std::size_t>(d)] *= 1.0 + growth;
+  });
+}
+
+}  // namespace
+
+// ENERGY BLOW-UP STOP (HybridCaseOptions::energy_blowup_fraction): a source that creates kinetic
+// energy in one pelvis part without any force doing work (velocities scaled by 1.02 every step
+// from step 20) makes the whole-system residual grow; run() stops with "failed at t = ... s:
+// energy blow-up", naming that part as the one that grew most and an element, keeps the balance
+// of the state that showed it (finite, at the stop, residual above 10 % of the energy scale) and
+// writes a part_energies.csv row for it. With the check off (inf) the same run completes to twice
+// that time with its residual far above the limit — what the run did before the check existed.
+TEST(HybridCase, AnEnergySourceStopsTheRunWithADiagnosis) {
+  HybridCaseOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("costa_test_blowup_" + std::to_string(::getpid()))).string();
+  std::string part;
+  HybridCase* hc = nullptr;
+  std::unique_ptr<HybridCase> keep;
+  const std::string status = runWithASource(o, 20, 0.02, 0.002, part, hc, keep);
+  ASSERT_EQ(status.rfind("failed at t = ", 0), 0u) << status;
+  EXPECT_NE(status.find("energy blow-up"), std::string::npos) << status;
+  EXPECT_NE(status.find("part '" + part + "' grew most"), std::string::npos) << status;
+  EXPECT_NE(status.find("element"), std::string::npos) << status;
+  const StepBalance& b = hc->lastCompleteStep();
+  EXPECT_TRUE(b.finite());
+  EXPECT_EQ(b.t_s, hc->time());  // the state that showed it is complete
+  EXPECT_GT(b.residual_J, 0.1 * hc->energyScale());
+  const double t_stop = hc->time();
+  EXPECT_LT(t_stop, 0.002);
+  const CsvTable t = readCsv(o.out_dir + "/part_energies.csv");
+  EXPECT_DOUBLE_EQ(t.columns[0].back(), t_stop);  // the stop's row
+  keep.reset();
+  std::filesystem::remove_all(o.out_dir);
+
+  // Off: the same run goes on to twice the stop time.
+  o.energy_blowup_fraction = std::numeric_limits<double>::infinity();
+  const std::string off = runWithASource(o, 20, 0.02, 2 * t_stop, part, hc, keep);
+  EXPECT_EQ(off, "completed");
+  EXPECT_GT(hc->lastCompleteStep().residual_J, 0.5 * hc->energyScale());
+  // The energy-jump record (not a stop): one-sample creations above 1 % of the scale, naming the part.
+  ASSERT_GT(hc->energyJumpCount(), 0);
+  EXPECT_EQ(hc->energyJumps().front().part, part) << hc->energyJumps().front().describe();
+  EXPECT_GT(hc->energyJumps().front().jump_J, 0.01 * hc->energyJumps().front().scale_J);
+  Json summary;
+  hc->addEnergyJumpSummary(summary, "test");
+  EXPECT_EQ(summary["energy_jumps"]["count"].get<long>(), hc->energyJumpCount());
+  EXPECT_EQ(summary["energy_jumps"]["energy_blowup_fraction"], "inf");
+  keep.reset();
+  std::filesystem::remove_all(o.out_dir);
+}
+
+// The same body without the source: neither the stop nor the jump record fires (the check sees
+// round-off only), and a negative or NaN fraction is an InputError naming the key.
+TEST(HybridCase, NoSourceNoBlowUpAndBadFractionsAreInputErrors) {
+  HybridCaseOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("costa_test_noblowup_" + std::to_string(::getpid()))).string();
+  std::string part;
+  HybridCase* hc = nullptr;
+  std::unique_ptr<HybridCase> keep;
+  EXPECT_EQ(runWithASource(o, 1000000, 0.0, 0.001, part, hc, keep), "completed");
+  EXPECT_EQ(hc->energyJumpCount(), 0);
+  // The balance closes well inside the jump record's own 1 % (round-off and O(dt²) only).
+  EXPECT_LT(std::fabs(hc->lastCompleteStep().residual_J), 0.01 * hc->energyScale());
+  keep.reset();
+  std::filesystem::remove_all(o.out_dir);
+  for (const double bad : {-0.1, std::nan("")}) {
+    HybridCaseOptions b = o;
+    b.energy_blowup_fraction = bad;
+    try {
+      HybridCase c(b);
+      ADD_FAILURE() << bad << ": no InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("energy_blowup_fraction"), std::string::npos) << e.what();
+    }
+  }
   std::filesystem::remove_all(o.out_dir);
 }

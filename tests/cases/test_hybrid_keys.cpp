@@ -146,6 +146,28 @@ TYPED_TEST(CaseBodyKeys, HourglassKeysReachTheBodyOptions) {
   EXPECT_EQ(j["hourglass_coefficient"], 0.05);
 }
 
+// The hybrid-case keys (not BodyOptions fields): energy_blowup_fraction / energy_jump_fraction
+// (inf turns a check off) and rib_profile_times_s (sorted) reach HybridCaseOptions; defaults
+// 0.1 / 0.01 / none; summary.json echoes them (inf as the string "inf").
+TYPED_TEST(CaseBodyKeys, EnergyCheckAndRibProfileKeysReachTheHybridCaseOptions) {
+  const TypeParam d = specFrom<TypeParam>({});
+  const costa::cases::HybridCaseOptions o0 = hybridCaseOptions(d, "standing", "", "/tmp/x");
+  EXPECT_EQ(o0.energy_blowup_fraction, 0.1);
+  EXPECT_EQ(o0.energy_jump_fraction, 0.01);
+  EXPECT_TRUE(o0.rib_profile_times_s.empty());
+  const TypeParam spec =
+      specFrom<TypeParam>({"energy_blowup_fraction=inf", "energy_jump_fraction=0.05", "rib_profile_times_s=0.02,0.009"});
+  const costa::cases::HybridCaseOptions o = hybridCaseOptions(spec, "standing", "", "/tmp/x");
+  EXPECT_TRUE(std::isinf(o.energy_blowup_fraction));
+  EXPECT_EQ(o.energy_jump_fraction, 0.05);
+  ASSERT_EQ(o.rib_profile_times_s.size(), 2u);
+  EXPECT_EQ(o.rib_profile_times_s[0], 0.009);
+  EXPECT_EQ(o.rib_profile_times_s[1], 0.02);
+  const costa::Json j = hybridBodyKeysJson(spec);
+  EXPECT_EQ(j["energy_blowup_fraction"], "inf");
+  EXPECT_EQ(j["energy_jump_fraction"], 0.05);
+}
+
 TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
   for (const std::string set : {"shoulder_fe_bones=maybe", "cavity=hollow", "organs=perhaps", "organ_heart_wall_layers=9",
                                 "organ_heart_blood=water", "organ_glue_max_gap_m=-1", "organ_lung_mesh=round",
@@ -153,7 +175,9 @@ TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
                                 "organ_vessel_blood=water", "organ_cavity_damping_ratio=-0.1",
                                 "organ_cavity_damping_ratio=10", "rib_material=bogus", "rib_failure_stress_Pa=-1",
                                 "cartilage_E_Pa=-5", "sternocostal=floppy", "hourglass=stiff",
-                                "hourglass_coefficient=-0.1", "hourglass_coefficient=2"}) {
+                                "hourglass_coefficient=-0.1", "hourglass_coefficient=2",
+                                "energy_blowup_fraction=-0.5", "energy_blowup_fraction=nan", "energy_jump_fraction=-1",
+                                "rib_profile_times_s=0.001,-1", "rib_profile_times_s=abc"}) {
     try {
       specFrom<TypeParam>({set});
       ADD_FAILURE() << set << ": no InputError";

@@ -110,7 +110,10 @@ TEST(SledHybrid, EnergyErrorBelowThreePercent) {
 TEST(SledHybrid, DeformableThoraxReportsRibFracturesAndChestBands) {
   std::string out;
   const costa::Json s = runSledSummary(
-      "thorax", "--wall nhtsa --deformable thorax --resolution coarse --end-time 0.002 --quiet --set organs=false", 0, out);
+      "thorax",
+      "--wall nhtsa --deformable thorax --resolution coarse --end-time 0.002 --quiet --set organs=false "
+      "--set rib_profile_times_s=0.001",
+      0, out);
   ASSERT_EQ(s["status"], "completed") << s["status"];
   EXPECT_EQ(s["organs"], false);
   EXPECT_EQ(s["settings"]["organs"], false);
@@ -119,6 +122,10 @@ TEST(SledHybrid, DeformableThoraxReportsRibFracturesAndChestBands) {
   const costa::Json& rf = s["rib_fractures"];
   ASSERT_TRUE(rf.contains("fractured_ribs"));
   EXPECT_EQ(rf["fractured_ribs"].get<int>(), 0);
+  // Rib profiles (HybridCase): the one asked for; no onset, no erosion in 2 ms.
+  ASSERT_EQ(rf["rib_profiles"].size(), 1u) << rf.dump(1);
+  EXPECT_TRUE(std::filesystem::exists(out + "/rib_profile_1.00ms.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/rib_profile_onset.csv"));
   EXPECT_EQ(rf["thesis_model"], "25");  // Table 5.5, NHTSA 6.67 m/s
   EXPECT_NE(rf["pmhs"].get<std::string>().find("~9"), std::string::npos);
   ASSERT_TRUE(s.contains("chest_bands"));

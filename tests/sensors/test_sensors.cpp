@@ -410,6 +410,71 @@ TEST(Fractures, ARibThatErodesGivesOneEventWithItsRibSideAndPosition) {
   EXPECT_EQ(j["events"].size(), 1u);
 }
 
+// Fracture ONSET without a scan (FractureMonitor::onsetReached reads the solver's per-block count
+// of failed section points, fe::BlockState::failedPoints): the cantilever rib above, step by
+// step until its first element erodes. At every step the count equals a scan of the point
+// histories of the live elements, and onsetReached turns true at the very step the scan first
+// finds a failed point (the scan being what onsetReached did before), no later than the first
+// erosion.
+TEST(Fractures, OnsetIsTheStepOfTheFirstFailedPointWithoutAScan) {
+  fe::MeshBuilder mb;
+  const int mat = mb.addMaterial("rib", fe::MaterialCardOf<fe::ElasticFailure>{ribBoneAt100MPa()});
+  const int sec = mb.addBeamSection(fe::circularSection(0.005, 3, 8));
+  fe::Part p;
+  p.name = "rib5_right";
+  p.material = mat;
+  p.type = fe::ElementType::kBeam2;
+  p.section = sec;
+  const int part = mb.addPart(p);
+  const int n = 10;
+  const double L = 0.2;
+  std::vector<int> nodes;
+  for (int i = 0; i <= n; ++i) nodes.push_back(mb.addNode(L * i / n, 0, 0));
+  for (int i = 0; i < n; ++i) mb.addBeam(part, nodes[static_cast<std::size_t>(i)], nodes[static_cast<std::size_t>(i) + 1], {0, 1, 0});
+  const fe::Mesh mesh = mb.build();
+  fe::LoadCase lc;
+  lc.fixed.push_back({nodes[0], -1});
+  lc.fixedRotations.push_back({nodes[0], -1});
+  fe::PrescribedMotion pm;
+  pm.node = nodes.back();
+  pm.dof = 1;
+  pm.curve = LoadCurve({0, 1e-3, 1}, {0, 2, 2});
+  lc.prescribed.push_back(pm);
+  fe::ExplicitSolver solver(mesh, lc);
+  fe::State s = solver.initialState();
+  FractureMonitor mon(mesh, mesh.X);
+  const int np = mesh.blocks[0].pointsPerElement;
+  auto scan = [&](bool live_only) {
+    const auto& h = std::get<std::vector<fe::ElasticFailure::History>>(s.blocks[0].history);
+    int k = 0;
+    for (int e = 0; e < n; ++e) {
+      if (live_only && s.blocks[0].status[static_cast<std::size_t>(e)] == 1) continue;
+      for (int i = 0; i < np; ++i) k += h[static_cast<std::size_t>(e * np + i)].failed ? 1 : 0;
+    }
+    return k;
+  };
+  double t_scan = -1, t_erosion = -1;
+  long steps = 0;
+  while (s.time < 0.03 && t_erosion < 0) {
+    solver.step(s);
+    ++steps;
+    // Live elements at the last element pass: those not eroded before it (an element that failed
+    // in it erodes at its end and is still counted).
+    ASSERT_GE(s.blocks[0].failedPoints, 0);
+    if (s.erodedCount == 0) {
+      ASSERT_EQ(s.blocks[0].failedPoints, scan(false)) << "step " << steps;
+    }
+    if (t_scan < 0 && scan(false) > 0) t_scan = s.time;
+    const bool onset = mon.onsetReached(s.time, s);
+    ASSERT_EQ(onset, t_scan >= 0) << "step " << steps << ", t = " << s.time;
+    if (s.erodedCount > 0) t_erosion = s.time;
+  }
+  ASSERT_GT(t_scan, 0) << "no section point failed";
+  EXPECT_EQ(mon.onsetTime_s(), t_scan);
+  ASSERT_GT(t_erosion, 0);
+  EXPECT_LE(t_scan, t_erosion);
+}
+
 // FractureMonitor::writeProfile: the section resultants of a rib's Gauss points from the stored
 // point stresses. A 10-element rib "rib4_left" whose elements alternate in direction (odd ones
 // run tip → head) gets σ_xx = a + b·y + c·z at every section point (y in the rib plane): then
