@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -263,6 +264,7 @@ TEST(HybridCase, AnEnergySourceStopsTheRunWithADiagnosis) {
   HybridCase* hc = nullptr;
   std::unique_ptr<HybridCase> keep;
   const std::string status = runWithASource(o, 20, 0.02, 0.002, part, hc, keep);
+  std::printf("%s\n", status.c_str());
   ASSERT_EQ(status.rfind("failed at t = ", 0), 0u) << status;
   EXPECT_NE(status.find("energy blow-up"), std::string::npos) << status;
   EXPECT_NE(status.find("part '" + part + "' grew most"), std::string::npos) << status;
@@ -274,7 +276,7 @@ TEST(HybridCase, AnEnergySourceStopsTheRunWithADiagnosis) {
   const double t_stop = hc->time();
   EXPECT_LT(t_stop, 0.002);
   const CsvTable t = readCsv(o.out_dir + "/part_energies.csv");
-  EXPECT_DOUBLE_EQ(t.columns[0].back(), t_stop);  // the stop's row
+  EXPECT_NEAR(t.columns[0].back(), t_stop, 1e-8 * t_stop);  // the stop's row (the CSV's 9 digits)
   keep.reset();
   std::filesystem::remove_all(o.out_dir);
 
@@ -282,7 +284,7 @@ TEST(HybridCase, AnEnergySourceStopsTheRunWithADiagnosis) {
   o.energy_blowup_fraction = std::numeric_limits<double>::infinity();
   const std::string off = runWithASource(o, 20, 0.02, 2 * t_stop, part, hc, keep);
   EXPECT_EQ(off, "completed");
-  EXPECT_GT(hc->lastCompleteStep().residual_J, 0.5 * hc->energyScale());
+  EXPECT_GT(hc->lastCompleteStep().residual_J, 3 * 0.1 * hc->energyScale());  // 3x the limit
   // The energy-jump record (not a stop): one-sample creations above 1 % of the scale, naming the part.
   ASSERT_GT(hc->energyJumpCount(), 0);
   EXPECT_EQ(hc->energyJumps().front().part, part) << hc->energyJumps().front().describe();

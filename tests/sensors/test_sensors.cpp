@@ -440,6 +440,9 @@ TEST(Fractures, OnsetIsTheStepOfTheFirstFailedPointWithoutAScan) {
   pm.dof = 1;
   pm.curve = LoadCurve({0, 1e-3, 1}, {0, 2, 2});
   lc.prescribed.push_back(pm);
+  pm.dof = 0;
+  pm.curve = LoadCurve({0, 1e-3, 1}, {0, 0.05, 0.05});
+  lc.prescribed.push_back(pm);
   fe::ExplicitSolver solver(mesh, lc);
   fe::State s = solver.initialState();
   FractureMonitor mon(mesh, mesh.X);
