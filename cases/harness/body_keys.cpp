@@ -30,6 +30,7 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.sternocostal = s.text("sternocostal", k.sternocostal);
   k.hourglass = s.text("hourglass", k.hourglass);
   k.hourglass_coefficient = s.number("hourglass_coefficient", k.hourglass_coefficient);
+  k.cage_spine_contact = s.boolean("cage_spine_contact", k.cage_spine_contact);
   k.erode_inverted_parts = s.text("erode_inverted_parts", k.erode_inverted_parts);
   k.energy_blowup_fraction = s.number("energy_blowup_fraction", k.energy_blowup_fraction);
   checkEnergyFraction(k.energy_blowup_fraction, "--set energy_blowup_fraction");
@@ -81,6 +82,7 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["sternocostal"] = k.sternocostal;
   into["hourglass"] = k.hourglass;
   into["hourglass_coefficient"] = k.hourglass_coefficient;
+  into["cage_spine_contact"] = k.cage_spine_contact;
   into["erode_inverted_parts"] = k.erode_inverted_parts;
   // JSON has no infinity: a disabled check is echoed as the string "inf".
   auto fraction = [](double x) { return std::isfinite(x) ? Json(x) : Json("inf"); };
@@ -115,6 +117,7 @@ void applyHybridBodyKeys(const HybridBodyKeys& k, models::BodyOptions& bo) {
   bo.sternocostal = k.sternocostal;
   bo.hourglass = k.hourglass;
   bo.hourglass_coefficient = k.hourglass_coefficient;
+  bo.cage_spine_contact = k.cage_spine_contact;
 }
 
 HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
@@ -138,6 +141,7 @@ HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
   k.sternocostal = bo.sternocostal;
   k.hourglass = bo.hourglass;
   k.hourglass_coefficient = bo.hourglass_coefficient;
+  k.cage_spine_contact = bo.cage_spine_contact;
   return k;
 }
 
