@@ -776,8 +776,14 @@ Cards addMaterials(fe::MeshBuilder& b, bool thesis, const Vector3d& fibre, doubl
   // (thesis Table 3.1, simplified rubber, K 2.48 GPa) at the heart's density instead — an
   // ASSUMED stand-in for the myocardium at impact rates (Guccione's constants are passive,
   // quasi-static: C = 0.88 kPa, small-strain shear C·b/2 ≈ 1 kPa).
+  // TENSION −1 (not Table 3.1's 0): the rate term then only dissipates (unloading on the
+  // lowest-rate curve, deformable/materials/simplified_rubber.h). With TENSION 0 the ringing
+  // heart returned more work than it took: kroell 6.67 with the impact-study options (K5,
+  // models/organs/README.md, 2026-12-14) drove its internal energy to −21 J at 36 ms and −60 J
+  // at 49.8 ms (node speeds to 37 m/s) until the heart–diaphragm contact blew up. The body's
+  // muscle-card flesh keeps TENSION 0 (cases/sled/README.md, myocardium bullet).
   if (muscle_heart)
-    c.heart = b.addMaterial("heart_myocardium", fe::solidMaterial(muscleCard(c.rho_heart)));
+    c.heart = b.addMaterial("heart_myocardium", fe::solidMaterial(heartMuscleCard(c.rho_heart)));
   else
     c.heart = solid("heart_myocardium", "guccione_heart",
                     {{"RO", c.rho_heart}, {"K", 2.2e9}, {"C", 880.0}, {"B1", 18.5}, {"B2", 3.58},
@@ -2232,5 +2238,7 @@ std::vector<int> nodesOutsideEnvelope(const fe::Mesh& mesh, const OrgansMesh& or
   }
   return bad;
 }
+
+fe::MaterialCard heartMuscleCard(double density_kg_m3) { return muscleCard(density_kg_m3, -1); }
 
 }  // namespace costa::models

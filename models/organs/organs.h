@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "deformable/materials/registry.h"
 #include "deformable/mesh.h"
 #include "deformable/state.h"
 #include "models/skeleton/anatomy.h"
@@ -231,6 +232,11 @@ OrgansMesh buildOrgans(fe::MeshBuilder& builder, const Anatomy& anatomy,
 /// or its element count does not match. No-op when the heart's card is not guccione_heart and
 /// the organs were built with heart_myocardium = "muscle" (OrgansMesh::heart_fibres empty).
 void applyHeartFibres(const fe::Mesh& mesh, const OrgansMesh& organs, fe::State& state);
+
+/// The myocardium card of OrganOptions::heart_myocardium = "muscle" at density ρ [kg/m³]:
+/// models/tissue's muscle curves (thesis Table 3.1) with TENSION −1 instead of the table's 0, so
+/// that the rate term only dissipates (organs.cpp addMaterials says why).
+fe::MaterialCard heartMuscleCard(double density_kg_m3);
 
 /// Indices of organ nodes (OrgansMesh::nodes) whose reference position in `mesh` lies outside
 /// the envelope by more than tol_m.

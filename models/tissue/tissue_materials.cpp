@@ -90,19 +90,22 @@ double pelvisMeanArea(double a_x, double a_y, double a_z, int axis) {
 
 fe::MaterialCard rubberCard(double density, double bulk_Pa,
                             std::vector<std::pair<double, LoadCurve>> table,
-                            const std::string& source) {
+                            const std::string& source, int tension) {
   // Table 3.1: MU 0.1, G = SIGF = 0, SGL = SW = ST = 1 (curves are engineering stress-strain),
-  // TENSION 0, RTYPE 1, AVGOPT 1.
+  // TENSION 0 (unless `tension` says otherwise), RTYPE 1, AVGOPT 1.
   const std::map<std::string, double> v = {
       {"RO", density}, {"K", bulk_Pa}, {"MU", 0.1},      {"G", 0.0},       {"SIGF", 0.0},  {"SGL", 1.0},
-      {"SW", 1.0},     {"ST", 1.0},    {"TENSION", 0.0}, {"RTYPE", 1.0},   {"AVGOPT", 1.0}};
+      {"SW", 1.0},     {"ST", 1.0},    {"TENSION", static_cast<double>(tension)}, {"RTYPE", 1.0},   {"AVGOPT", 1.0}};
   fe::MaterialCurves curves;
   curves.tables["TBID"] = std::move(table);
   return fe::makeMaterial("simplified_rubber", v, source, curves);
 }
 
-fe::MaterialCard muscleCard(double density) {
-  return rubberCard(density, kMuscleBulkModulus_Pa, muscleCurves(), "muscle (thesis Table 3.1)");
+fe::MaterialCard muscleCard(double density, int tension) {
+  return rubberCard(density, kMuscleBulkModulus_Pa, muscleCurves(),
+                    tension == 0 ? "muscle (thesis Table 3.1)" : "muscle (thesis Table 3.1 curves, TENSION " +
+                                                                     std::to_string(tension) + ")",
+                    tension);
 }
 fe::MaterialCard thoracicTissueCard() {
   return rubberCard(kThoracicTissueDensity, kMuscleBulkModulus_Pa, muscleCurves(),

@@ -46,10 +46,14 @@ std::vector<std::pair<double, LoadCurve>> pelvisCurves(double mean_area_m2);
 double pelvisMeanArea(double a_x, double a_y, double a_z, int axis = 1);
 
 /// Simplified rubber card (Table 3.1 options) with density ρ [kg/m³], bulk modulus K [Pa] and
-/// the table TBID; `source` names the card in messages.
+/// the table TBID; `source` names the card in messages. `tension` is MAT_181's TENSION flag
+/// (Table 3.1: 0). −1 (rate effects in tension and compression, NOT on unloading) is the only
+/// one whose rate term only dissipates (deformable/materials/simplified_rubber.h "Unloading");
+/// 0 keeps the rate blend on unloading, so a slow-load / fast-unload cycle returns more work
+/// than was put in.
 fe::MaterialCard rubberCard(double density, double bulk_Pa,
                             std::vector<std::pair<double, LoadCurve>> table,
-                            const std::string& source);
+                            const std::string& source, int tension = 0);
 
 constexpr double kMuscleBulkModulus_Pa = 2.48e9;    ///< Table 3.1, K = 1040 kg/m³ · (1545 m/s)²
 constexpr double kMuscleDensity = 1040.0;           ///< Table 3.1 [kg/m³]
@@ -59,7 +63,7 @@ constexpr double kAbdomenDensity = 1032.0;          ///< Table 3.7 [kg/m³]
 constexpr double kAbdomenBulkModulus_Pa = 237e6;    ///< thesis 3.7.5 (final value)
 constexpr double kAbdomenStiffnessScale = 0.25;     ///< thesis 3.7.5 ("a quarter")
 
-fe::MaterialCard muscleCard(double density = kMuscleDensity);      ///< Table 3.1
+fe::MaterialCard muscleCard(double density = kMuscleDensity, int tension = 0);  ///< Table 3.1 (TENSION 0)
 fe::MaterialCard thoracicTissueCard();                              ///< Table 3.2 thoracic
 fe::MaterialCard armTissueCard();                                   ///< Table 3.2 arm
 fe::MaterialCard abdomenCard(double density = kAbdomenDensity);     ///< 3.7.4-3.7.5

@@ -18,7 +18,7 @@ gtest_discover_tests(costa_deformable_tests DISCOVERY_TIMEOUT 60
 # Guccione card and models/tissue's muscle card): closed cycles, E_int ≥ 0 and = Π.
 costa_add_test(test_energy_positivity
   SOURCES test_energy_positivity.cpp
-  LIBS costa_models_tissue costa_deformable)
+  LIBS costa_models_organs costa_models_tissue costa_deformable)
 # The shear-stiffness hourglass form of the one-point hex (mesh.h HourglassForm::kShearStiffness):
 # the Γ-mode energy against the closed form, patch test and rigid rotation, free vibration.
 costa_add_test(test_hourglass_shear

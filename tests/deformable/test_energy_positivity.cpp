@@ -28,6 +28,7 @@
 #include "deformable/elements/hex8_sri.h"
 #include "deformable/elements/tet4.h"
 #include "deformable/materials/registry.h"
+#include "models/organs/organs.h"
 #include "models/tissue/tissue_materials.h"
 
 namespace costa::fe {
@@ -358,6 +359,32 @@ TEST(EnergyPositivity, MuscleRateCyclesDissipate) {
     EXPECT_GE(fastSlow.minWork, -tol) << e << " fast load, slow unload";
     // Loaded on the fast curve, unloaded on the lowest: most of the work is dissipated.
     EXPECT_GT(fastSlow.finalWork, 0.5 * fastSlow.maxStored) << e << " fast load, slow unload";
+  }
+}
+
+// The card that models/organs gives the heart with heart_myocardium = "muscle"
+// (heartMuscleCard: the muscle curves with TENSION −1) in the same slow-load / fast-unload
+// cycle: it must not return more work than was put in. The Table 3.1 card (TENSION 0, what the
+// heart had before 2026-12-14) is run beside it and DOES return more (−0.061 J against
+// 0.0014 J put in, the test above's "before"): the assertion tells them apart. With the
+// TENSION 0 heart, kroell 6.67 with the impact-study options drove the heart's internal energy
+// to −60 J (models/organs/README.md, K5).
+TEST(EnergyPositivity, OrgansMuscleHeartCardDissipates) {
+  const SimplifiedRubber::Params heart = std::get<SimplifiedRubber::Params>(models::heartMuscleCard(1050.0).params);
+  const SimplifiedRubber::Params table31 = muscleHeart();
+  EXPECT_EQ(heart.tension, -1);
+  EXPECT_EQ(table31.tension, 0);
+  const Pose peak{0.0, 0.3, 1.0, 0.0, 0.0};
+  for (bool sri : {true, false}) {
+    const std::string e = sri ? "hex8_sri" : "hex8_1pt";
+    const Trace h = loadUnload<SimplifiedRubber>(heart, sri, peak, 40.0, 1e-4);
+    const Trace t = loadUnload<SimplifiedRubber>(table31, sri, peak, 40.0, 1e-4);
+    std::printf("%s slow load/fast unload: organs heart card peak %.4g J end %.4g J; Table 3.1 card peak %.4g J end %.4g J\n",
+                e.c_str(), h.maxStored, h.finalWork, t.maxStored, t.finalWork);
+    const double tol = 2e-3 * h.maxStored;
+    EXPECT_GE(h.minWork, -tol) << e;
+    EXPECT_GE(h.finalWork, -tol) << e;
+    EXPECT_LT(t.finalWork, -tol) << e << ": the TENSION 0 card was expected to return energy here";
   }
 }
 
