@@ -62,6 +62,11 @@ TEST(OrgansHeartMuscle, MuscleCardMyocardiumSameMeshAndMassNoFibres) {
   const int mat_g = g.mesh.parts[pg].material, mat_m = m.mesh.parts[pm].material;
   // the Guccione card and the simplified rubber are different material types in the variant
   EXPECT_NE(g.mesh.materials[mat_g].index(), m.mesh.materials[mat_m].index());
+  // the muscle myocardium is the muscle curves with TENSION −1 (heartMuscleCard: its rate term
+  // only dissipates; tests/deformable/test_energy_positivity.cpp OrgansMuscleHeartCardDissipates)
+  const auto* rubber = std::get_if<fe::MaterialCardOf<fe::SimplifiedRubber>>(&m.mesh.materials[mat_m]);
+  ASSERT_NE(rubber, nullptr);
+  EXPECT_EQ(rubber->params.tension, -1);
   EXPECT_FALSE(g.organs.heart_fibres.empty());
   EXPECT_TRUE(m.organs.heart_fibres.empty());
   EXPECT_EQ(g.mesh.nodeCount(), m.mesh.nodeCount());
