@@ -577,29 +577,17 @@ HybridBody buildHybridBody(const BodyOptions& options, const std::string& out_di
     spec.nodes = std::move(kept);
     body.rigid_contacts.push_back(spec);
   }
-  // couplings/surface_contact.h takes a hex part's boundary quads as slave, and as master a hex
-  // part's boundary quads or a shell part's quads (two-sided, SHELL MASTERS there; `symmetric`
-  // needs hex faces on both sides). A contact naming another element type (beams), a shell
-  // slave, or a symmetric one with a shell side is left out and listed in warnings. The shell
-  // master is what the lungs meet with organ_vessel_blood = fluid_cavity (aorta_wall, svc_wall:
-  // models/organs); before 2026-12-14 this filter dropped those contacts too.
-  auto partType = [&](int p) -> int {
+  // couplings/surface_contact.h works on the boundary quads of hex parts: a contact naming a
+  // part of another element type (a shell wall, beams) is left out and listed in warnings.
+  auto isHexPart = [&](int p) {
     for (const auto& blk : body.mesh.blocks)
-      if (blk.part == p) return static_cast<int>(blk.type);
-    return -1;
+      if (blk.part == p)
+        return blk.type == fe::ElementType::kHex8OnePoint || blk.type == fe::ElementType::kHex8Selective;
+    return false;
   };
-  auto isHex = [&](int p) {
-    const int t = partType(p);
-    return t == static_cast<int>(fe::ElementType::kHex8OnePoint) || t == static_cast<int>(fe::ElementType::kHex8Selective);
-  };
-  auto isShell = [&](int p) { return partType(p) == static_cast<int>(fe::ElementType::kShell4); };
   for (const auto& c : assembly.surface_contacts) {
-    const bool masterOk = isHex(c.master_part) || (!c.symmetric && isShell(c.master_part));
-    if (isHex(c.slave_part) && masterOk) body.surface_contacts.push_back(c);
-    else
-      body.warnings.push_back("surface contact '" + c.name +
-                              "' left out: the slave must be a hex part, the master a hex part or (not symmetric) a "
-                              "shell part");
+    if (isHexPart(c.slave_part) && isHexPart(c.master_part)) body.surface_contacts.push_back(c);
+    else body.warnings.push_back("surface contact '" + c.name + "' left out: both sides must be hex parts");
   }
   body.tied_contacts = assembly.tied_contacts;
   body.node_sets = assembly.node_sets;

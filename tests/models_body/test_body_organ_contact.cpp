@@ -289,38 +289,3 @@ TEST(HybridBodyOrganContactLong, QuietGravityRun20msBothCavities) {
     EXPECT_LT(r.worst, 0.05) << cavity;
   }
 }
-
-// With organ_vessel_blood = fluid_cavity the lungs meet the great vessels' wall SHELLS
-// (models/organs declares left/right_lung_vs_aorta_wall / _vs_svc_wall, shell masters of
-// couplings/surface_contact.h). buildHybridBody used to leave out every surface contact whose
-// master was not a hex part, so these four were dropped with a warning in the body report (the
-// kroell/viano runs K3–K5 of models/organs/README.md ran without them). Checks: they are kept,
-// no "left out" warning, and the simulation takes them as interfaces (couplings refuses a
-// shell master it cannot use). Fails on 03fbe3b (the four warnings, no such interfaces).
-TEST(HybridBodyOrganContact, LungVesselWallShellContactsAreKept) {
-  BodyOptions o;
-  o.deformable = {"thorax"};
-  o.organ_wall_fit = true;
-  o.organ_contact = true;
-  o.organ_lung_mesh = "smooth";
-  o.organ_vessel_blood = "fluid_cavity";
-  o.organ_contact_face_gauss_order = 2;
-  HybridBody body = buildHybridBody(o, body_test::tempDir("lung_vessel_shell"));
-  const std::set<std::string> wanted = {"left_lung_vs_aorta_wall", "left_lung_vs_svc_wall", "right_lung_vs_aorta_wall",
-                                        "right_lung_vs_svc_wall"};
-  std::set<std::string> kept;
-  for (const auto& c : body.surface_contacts)
-    if (wanted.count(c.name)) {
-      kept.insert(c.name);
-      bool shellMaster = false;
-      for (const auto& blk : body.mesh.blocks)
-        if (blk.part == c.master_part) shellMaster = blk.type == fe::ElementType::kShell4;
-      EXPECT_TRUE(shellMaster) << c.name << ": master part " << body.mesh.parts[c.master_part].name;
-    }
-  EXPECT_EQ(kept, wanted);
-  for (const auto& w : body.warnings) EXPECT_EQ(w.rfind("surface contact '", 0), std::string::npos) << w;
-  auto sim = makeBodySimulation(std::move(body));
-  std::set<std::string> ifaces;
-  for (const auto& i : sim->sim().interfaces()) ifaces.insert(i.name);
-  for (const auto& n : wanted) EXPECT_TRUE(ifaces.count(n)) << n << " is not a simulation interface";
-}
