@@ -160,18 +160,6 @@ double halfDepth(const rc::ObstacleShape& shape) {
 // et al. (2003)"); the model's force is rated the same way.
 constexpr double kRatedForceCfc = 180.0;
 
-// s filtered with CFC `cfc` (SAE J211-1, zero phase, src/analysis) and given back at s's own
-// sample times: s is resampled uniformly at its mean interval first (the hybrid body records at
-// the first step past each output time, so its samples jitter by up to one FE step).
-analysis::Series cfcAtOwnTimes(const analysis::Series& s, double cfc) {
-  if (s.t.size() < 8 || !(s.t.back() > s.t.front())) return s;
-  const double dt = (s.t.back() - s.t.front()) / static_cast<double>(s.t.size() - 1);
-  const analysis::Series f = analysis::cfcFilter(analysis::resample(s, dt), cfc);
-  analysis::Series out = s;
-  for (std::size_t i = 0; i < s.t.size(); ++i) out.y[i] = analysis::interpolate(f, s.t[i], s.y[i]);
-  return out;
-}
-
 // Ratings of every response that has a public corridor (corridors.csv), and the thesis's own
 // results for the set-up (thesis_results.csv), into summary.json. force_t is the recorded
 // impact force (the hybrid body: the interval mean of the contact impulse, which does not alias
@@ -183,7 +171,7 @@ void addRatings(Json& summary, const PendulumSetup& setup, double speed, double 
   // ---- 11. ratings: every response with a public corridor (corridors.csv) ---------------------
   Json ratings = Json::array();
   bool wrote_traces = false, wrote_corridor = false;
-  const analysis::Series force_t = cfcAtOwnTimes(force_raw, kRatedForceCfc);
+  const analysis::Series force_t = analysis::cfcFilterAtOwnTimes(force_raw, kRatedForceCfc);
   {
     const analysis::Peak pk = analysis::peakMax(force_t);
     summary["responses"]["impact_force_cfc180"] = {

@@ -19,6 +19,8 @@
 #include "models/body/hybrid_body.h"
 #include "models/gebod/gebod.h"
 #include "rigid/skeleton.h"
+#include "src/analysis/criteria.h"
+#include "src/analysis/signal.h"
 #include "src/core/error.h"
 #include "src/core/progress.h"
 #include "src/core/time_history.h"
@@ -210,6 +212,44 @@ void writePlateSummary(Json& summary, const std::vector<PlateOutcome>& plates, d
 }
 
 
+// The plate forces along +y at the history.csv samples (every output_interval_s), for their
+// filtered peaks. CFC 180 (SAE J211-1): the class the thesis filtered the PMHS plate forces of
+// both sleds with (thesis 5.2.1, 5.2.2, after Kuppa et al. 2003), so the model's number is read
+// the same way. The per-step peaks of writePlateSummary stay (a penalty contact's first-touch
+// spike lasts a few steps and dominates them).
+constexpr double kPlateForceCfc = 180.0;
+
+struct PlateForceRecord {
+  std::vector<double> t_s;
+  std::vector<std::vector<double>> plate_y_N;  ///< [plate][sample], force ON the plate along +y
+  std::vector<double> total_y_N;               ///< Σ over the plates [N]
+  explicit PlateForceRecord(std::size_t n_plates) : plate_y_N(n_plates) {}
+  void add(double t, const std::vector<double>& plate_y) {
+    t_s.push_back(t);
+    double total = 0.0;
+    for (std::size_t k = 0; k < plate_y.size(); ++k) {
+      plate_y_N[k].push_back(plate_y[k]);
+      total += plate_y[k];
+    }
+    total_y_N.push_back(total);
+  }
+};
+
+// responses.plate_NAME_force_y_cfc180 and responses.plates_total_force_y_cfc180: the peaks of
+// the recorded forces filtered CFC 180 (call after writePlateSummary, which sets responses).
+void addFilteredPlatePeaks(Json& summary, const std::vector<std::string>& plate_names, const PlateForceRecord& r) {
+  const std::string cfc = std::to_string(static_cast<int>(kPlateForceCfc));
+  auto put = [&](const std::string& key, const std::vector<double>& y) {
+    const analysis::Peak pk = analysis::peakMax(analysis::cfcFilterAtOwnTimes({r.t_s, y, key, "N"}, kPlateForceCfc));
+    summary["responses"][key + "_cfc" + cfc] = {
+        {"peak", pk.value}, {"time_s", pk.time}, {"unit", "N"},
+        {"definition", "history.csv samples filtered CFC " + cfc + " (SAE J211-1), as the thesis filtered the PMHS "
+                       "plate forces (5.2.1-5.2.2)"}};
+  };
+  for (std::size_t k = 0; k < plate_names.size(); ++k) put("plate_" + plate_names[k] + "_force_y", r.plate_y_N[k]);
+  put("plates_total_force_y", r.total_y_N);
+}
+
 // ---- the sled on the hybrid body (models/body, cases/harness/hybrid_case.h) ----------------
 //
 // The same set-up as the rigid run below, on the hybrid body: the seat, the back support and
@@ -398,15 +438,19 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
       peak_total_t = t;
     }
   };
+  PlateForceRecord plate_record(plate_index.size());
+  std::vector<double> plate_y(plate_index.size());
   auto record = [&](const HybridCase& c, double t) {
     std::size_t k = 0;
     row[k++] = t;
     double total = 0.0;
-    for (const int j : plate_index) {
-      const double fy = c.obstacleForce(j).y();
+    for (std::size_t p = 0; p < plate_index.size(); ++p) {
+      const double fy = c.obstacleForce(plate_index[p]).y();
       total += fy;
       row[k++] = fy;
+      plate_y[p] = fy;
     }
+    plate_record.add(t, plate_y);
     for (const int j : plate_index) row[k++] = c.obstacleDepth(j);
     row[k++] = total;
     double seat_z = 0.0;
@@ -504,6 +548,7 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
                     "+y (rigid ellipsoid contact + FE skin contact); momentum_change_Ns = p_y(0) - p_y(end) of the "
                     "body (skeleton + free FE nodes); impulse_Ns + seat_and_support_impulse_y_Ns = "
                     "momentum_change_Ns");
+  addFilteredPlatePeaks(summary, plate_names, plate_record);
   addBalanceInstant(summary["impulse_balance"], last.t_s, status);
   for (const ChestBand& b : bands) {
     summary["responses"]["chest_band_" + b.spec().name + "_deflection"] = {
@@ -716,7 +761,8 @@ SledResult runSled(const SledSpec& spec, const std::map<std::string, std::string
   std::unique_ptr<EllipsoidAnimation> vtk;
   if (schedule.vtk_every > 0) vtk = std::make_unique<EllipsoidAnimation>(spec.out_dir, model, n_seg);
   double joint_damping_J = 0.0;
-  std::vector<double> total_force_y_series;  // for the total-force peak
+  PlateForceRecord plate_record(plate_index.size());
+  std::vector<double> plate_y(plate_index.size());
   double peak_total = 0.0, peak_total_t = 0.0;
   std::vector<double> peak_y(plate_index.size(), 0.0), peak_y_t(plate_index.size(), 0.0);
   std::string status = "completed";
@@ -747,7 +793,11 @@ SledResult runSled(const SledSpec& spec, const std::map<std::string, std::string
     if (schedule.isOutputStep(n)) {
       std::size_t k = 0;
       row[k++] = t;
-      for (const int j : plate_index) row[k++] = ev.force_on_obstacle_N[static_cast<std::size_t>(j)].y();
+      for (std::size_t p = 0; p < plate_index.size(); ++p) {
+        plate_y[p] = ev.force_on_obstacle_N[static_cast<std::size_t>(plate_index[p])].y();
+        row[k++] = plate_y[p];
+      }
+      plate_record.add(t, plate_y);
       for (const int j : plate_index) row[k++] = obstacleContacts(ev, j).deepest_m;
       row[k++] = total_y;
       double seat_z = 0.0;
@@ -818,6 +868,7 @@ SledResult runSled(const SledSpec& spec, const std::map<std::string, std::string
                     "momentum_change_Ns = p_y(0) - p_y(end) of the body. Gravity (along -z) has no y "
                     "component; the seat and supports act along y only by friction: "
                     "impulse_Ns + seat_and_support_impulse_y_Ns = momentum_change_Ns");
+  addFilteredPlatePeaks(summary, plate_names, plate_record);
   // Energy balance: initial (KE + PE_gravity + U_joint + U_contact) = final (same) + dissipated
   // (contact damping + friction + joint damping); error_fraction = residual / initial KE.
   const double initial = e0.total() + u_contact0;

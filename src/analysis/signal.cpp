@@ -75,6 +75,15 @@ Series cfcFilter(const Series& s, double cfc) {
   return out;
 }
 
+Series cfcFilterAtOwnTimes(const Series& s, double cfc) {
+  if (s.t.size() < 8 || !(s.t.back() > s.t.front())) return s;
+  const double dt = (s.t.back() - s.t.front()) / static_cast<double>(s.t.size() - 1);
+  const Series f = cfcFilter(resample(s, dt), cfc);
+  Series out = s;
+  for (std::size_t i = 0; i < s.t.size(); ++i) out.y[i] = interpolate(f, s.t[i], s.y[i]);
+  return out;
+}
+
 double uniformSampleRate(const std::vector<double>& t, double tolerance) {
   if (t.size() < 2) throw InputError("series needs at least two samples for a sample rate");
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);

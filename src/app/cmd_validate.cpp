@@ -216,8 +216,12 @@ std::vector<Row> rowsOf(const ValidationRun& run) {
   r.iso = "–";
   r.rating = "not rated (no public corridor)";
   if (run.family == "sled") {
+    // The CFC 180 total where the run wrote it (cases/sled: as the thesis filtered the PMHS plate
+    // forces); the per-step peak of older runs is a penalty contact's first-touch spike.
     r.response = "peak total plate force";
-    r.value = fmt(peakOf(s, "plates_total_force_y") / 1000.0, 1) + " kN";
+    const double cfc180 = peakOf(s, "plates_total_force_y_cfc180");
+    r.value = std::isfinite(cfc180) ? fmt(cfc180 / 1000.0, 1) + " kN (CFC 180)"
+                                    : fmt(peakOf(s, "plates_total_force_y") / 1000.0, 1) + " kN (per-step peak)";
     const double band = peakOf(s, "chest_deflection");  // the deformable thorax's largest band
     if (std::isfinite(band)) {
       r.response += ", chest deflection";

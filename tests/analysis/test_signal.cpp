@@ -85,6 +85,33 @@ TEST(Cfc, RejectsCornerAboveNyquist) {
   EXPECT_THROW(cfcCoefficients(-1.0, 10000.0), InputError);
 }
 
+// cfcFilterAtOwnTimes: a uniform record gives cfcFilter exactly; a jittered record of a slow
+// signal (10 Hz, far below CFC 180's corner) comes back at its own times with the signal's
+// values (gain 1 in the pass band, zero phase); a short record is returned unchanged.
+TEST(Cfc, FilterAtOwnTimesIsTheFilterOnAUniformRecordAndKeepsJitteredSampleTimes) {
+  Series u;
+  for (int i = 0; i <= 400; ++i) {
+    u.t.push_back(1e-4 * i);
+    u.y.push_back(i == 200 ? 1.0 : 0.0);  // an impulse: every coefficient matters
+  }
+  const Series a = cfcFilterAtOwnTimes(u, 180.0), b = cfcFilter(u, 180.0);
+  ASSERT_EQ(a.y.size(), b.y.size());
+  for (std::size_t i = 0; i < a.y.size(); ++i) EXPECT_NEAR(a.y[i], b.y[i], 1e-12) << i;
+
+  Series j;
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = 1e-4 * i + (i % 3 == 1 ? 3e-6 : 0.0);  // jitter of a few solver steps
+    j.t.push_back(t);
+    j.y.push_back(std::sin(2.0 * kPi * 10.0 * t));
+  }
+  const Series f = cfcFilterAtOwnTimes(j, 180.0);
+  ASSERT_EQ(f.t, j.t);
+  for (std::size_t i = 50; i + 50 < f.y.size(); ++i) EXPECT_NEAR(f.y[i], j.y[i], 2e-3) << i;
+
+  Series shortRecord{{0.0, 1e-4, 2e-4}, {1.0, 5.0, 2.0}, "f", "N"};
+  EXPECT_EQ(cfcFilterAtOwnTimes(shortRecord, 180.0).y, shortRecord.y);
+}
+
 TEST(Signal, ResampleInterpolatesLinearly) {
   Series s{{0.0, 1.0, 3.0}, {0.0, 2.0, 6.0}, "a", "N"};
   const Series r = resample(s, 0.5);

@@ -9,6 +9,8 @@
 #include <string>
 #include <unistd.h>
 
+#include "src/analysis/criteria.h"
+#include "src/analysis/signal.h"
 #include "src/core/json_file.h"
 #include "src/core/time_history.h"
 
@@ -95,6 +97,26 @@ TEST(SledCommandLine, WsuWallRunsWithItsFivePlates) {
   for (const char* plate : {"shoulder", "thorax", "abdomen", "pelvis", "knee"})
     EXPECT_TRUE(s["plates"].contains(plate)) << plate;
   EXPECT_GT(s["responses"]["plates_total_force_y"]["peak"].get<double>(), 1000.0);  // it hit
+}
+
+// The plate forces filtered CFC 180 (as the thesis filtered the PMHS plate forces): the peak of
+// the filtered history.csv column, and, the filter being linear, the filtered total is at every
+// instant the sum of the filtered plates, so its peak is at most the sum of their peaks.
+TEST(Sled, PlateForcePeaksFilteredCfc180) {
+  const costa::Json& s = runAt("8.89");
+  const costa::CsvTable h = costa::readCsv(s["_out"].get<std::string>() + "/history.csv");
+  double sum_of_plate_peaks = 0.0;
+  for (const char* plate : {"thorax", "abdomen", "pelvis", "leg"}) {
+    const std::string key = std::string("plate_") + plate + "_force_y_cfc180";
+    ASSERT_TRUE(s["responses"].contains(key)) << key;
+    sum_of_plate_peaks += s["responses"][key]["peak"].get<double>();
+  }
+  const costa::analysis::Series total{h.columns[0], h.columns[h.column("plates_total_force_y")], "total", "N"};
+  const double expected = costa::analysis::peakMax(costa::analysis::cfcFilter(total, 180.0)).value;
+  const double peak = s["responses"]["plates_total_force_y_cfc180"]["peak"].get<double>();
+  EXPECT_NEAR(peak, expected, 1e-4 * expected);  // history.csv prints 6+ significant digits
+  EXPECT_GT(peak, 1000.0);
+  EXPECT_LE(peak, sum_of_plate_peaks * (1.0 + 1e-12));
 }
 
 TEST(SledCommandLine, ConfigFileErrorsNameFileAndLine) {

@@ -78,6 +78,9 @@ TEST(SledHybrid, DeformablePelvisRunsWithTheContractOutputs) {
   const auto& fe = h.columns[h.column("plate_pelvis_force_fe_y")];
   EXPECT_GT(*std::max_element(fe.begin(), fe.end()), 100.0);
   EXPECT_GT(s["plates"]["pelvis"]["impulse_y_Ns"].get<double>(), 0.0);
+  // The CFC 180 plate peaks are written for the hybrid run too (cases/sled addFilteredPlatePeaks).
+  for (const char* key : {"plate_pelvis_force_y_cfc180", "plates_total_force_y_cfc180"})
+    EXPECT_TRUE(std::isfinite(s["responses"][key]["peak"].get<double>())) << key;
 }
 
 TEST(SledHybrid, PlateImpulseEqualsBodyMomentumChange) {
