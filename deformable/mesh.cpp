@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <unordered_map>
+#include <variant>
 
 #include "deformable/elements/beam2_bs.h"
 #include "deformable/elements/discrete.h"
 #include "deformable/elements/hex8_1pt.h"
 #include "deformable/elements/shell4_bt.h"
+#include "deformable/elements/solid_common.h"
 #include "deformable/elements/tet4.h"
 #include "src/core/error.h"
 
@@ -350,6 +353,7 @@ Mesh MeshBuilder::build() {
     colourGroups(blk, m.nodeCount());
     m.blocks.push_back(std::move(blk));
   }
+  refreshReferenceGradients(m);
   // Fluid cavities: ρ·V₀ on the surface nodes by area share (elements/fluid_cavity.h).
   for (const FluidCavity& c : m.fluidCavities)
     for (std::size_t a = 0; a < c.nodes.size(); ++a) m.mass[c.nodes[a]] += c.nodeMass_kg[a];
@@ -358,6 +362,32 @@ Mesh MeshBuilder::build() {
   partIds_.clear();
   partOrientation_.clear();
   return m;
+}
+
+bool needsReferenceGradient(const Mesh& mesh, int b) {
+  const ElementBlock& blk = mesh.blocks[static_cast<std::size_t>(b)];
+  if (blk.type != ElementType::kHex8OnePoint) return false;
+  return std::visit(
+      [](const auto& card) {
+        using M = typename std::decay_t<decltype(card)>::Material;
+        return NeedsDeformationGradient<M>::value;
+      },
+      mesh.materials[static_cast<std::size_t>(mesh.parts[static_cast<std::size_t>(blk.part)].material)]);
+}
+
+void refreshReferenceGradients(Mesh& mesh) {
+  for (int b = 0; b < static_cast<int>(mesh.blocks.size()); ++b) {
+    ElementBlock& blk = mesh.blocks[static_cast<std::size_t>(b)];
+    if (!needsReferenceGradient(mesh, b)) {
+      blk.refGradient.clear();
+      blk.refGradient.shrink_to_fit();
+      continue;
+    }
+    blk.refGradient.resize(24 * static_cast<std::size_t>(blk.size()));
+    for (int e = 0; e < blk.size(); ++e)
+      hex8::referenceGradient(mesh.X.data(), &blk.conn[8 * static_cast<std::size_t>(e)],
+                              &blk.refGradient[24 * static_cast<std::size_t>(e)]);
+  }
 }
 
 StructuredBlock addBoxMesh(MeshBuilder& builder, int part, ElementType type,

@@ -87,6 +87,14 @@ struct ElementBlock {
   std::vector<int> elementIds;  ///< user element ids (for diagnoses and output)
   std::vector<double> refVolume; ///< V₀ [m³] per element (J = V/V₀); beams and discrete
                                  ///< elements: reference length L₀ [m]; shells: area A₀ [m²]
+  /// One-point hexes whose material reads F (NeedsDeformationGradient, elements/solid_common.h):
+  /// the reference mean gradient b⁰_iI = ∂V/∂X_iI [m²] (Flanagan–Belytschko 1981 eq. 79 at the
+  /// reference coordinates, hex8_geometry.h volumeGradient), 24 per element, component i of node
+  /// I at 24e + 8i + I. Constant, so the kernel (hex8_1pt.h, F̄ = Σ_I x_I ⊗ b⁰_I / V₀) reads it
+  /// instead of recomputing it every step. Empty for every other block (the elastic hexes store
+  /// nothing). Computed from Mesh::X by refreshReferenceGradients: MeshBuilder::build calls it,
+  /// and whatever changes X afterwards must call it again (cases/harness HybridCase::translate).
+  std::vector<double> refGradient;
   /// Solids after mass scaling (mass_scaling.h): √(scaled/own mass) per element, the factor by
   /// which the element's stable step grows. Empty = no scaling.
   std::vector<double> dtScale;
@@ -137,6 +145,15 @@ struct Mesh {
   /// Index of the node with user id `id`; throws InputError if absent.
   int findNode(int id) const;
 };
+
+/// Whether block `b` of `mesh` stores ElementBlock::refGradient (a one-point hex block whose
+/// material reads F).
+bool needsReferenceGradient(const Mesh& mesh, int b);
+/// Recomputes ElementBlock::refGradient of every block from mesh.X (empty where not needed),
+/// O(elements): after a rigid motion of the reference coordinates following MeshBuilder::build
+/// (HybridCase::translate). Volumes and masses are not recomputed: for any other change of X
+/// build the mesh again (models/body meshOnCoordinates).
+void refreshReferenceGradients(Mesh& mesh);
 
 /// Elements per group of the coarse colouring (ElementBlock::groupStart).
 inline constexpr int kElementGroup = 64;

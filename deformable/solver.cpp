@@ -167,6 +167,13 @@ void forEachHexBatch(const ElementBlock& blk, BlockState& bs, const ElementTask&
       return r;
     });
   } else {
+    // b⁰ of element e (ElementBlock::refGradient, set up once; the solver checked its size).
+    auto refGradient = [&](int e) -> const double* {
+      if constexpr (NeedsDeformationGradient<M>::value)
+        return blk.refGradient.data() + 24 * static_cast<std::size_t>(e);
+      else
+        return nullptr;
+    };
     auto runGroup = [&](const int* elems, int n, ChunkSum& cs) {
       for (int first = 0; first < n; first += hex8::kLanes) {
         const int count = std::min(hex8::kLanes, n - first);
@@ -174,7 +181,7 @@ void forEachHexBatch(const ElementBlock& blk, BlockState& bs, const ElementTask&
         for (int l = 0; l < count; ++l) {
           const int e = elems[first + l];
           lanes[l] = {&hist[e], &bs.stress[e], bs.hourglass.data() + 12 * e, &blk.conn[8 * e],
-                      blk.refVolume[e]};
+                      blk.refVolume[e], refGradient(e)};
         }
         ElementResult res[hex8::kLanes];
         hex8::onePointForceBatch<M, HG>(p, lanes, count, in, f, res);
@@ -191,7 +198,8 @@ void forEachHexBatch(const ElementBlock& blk, BlockState& bs, const ElementTask&
       });
     return forEachElement(blk, bs, t, cs0, [&](int e) {
       return hex8::onePointForce<M, HG>(p, hist[e], bs.stress[e], &bs.hourglass[12 * e],
-                                        &blk.conn[8 * e], blk.refVolume[e], in, f);
+                                        &blk.conn[8 * e], blk.refVolume[e], in, f,
+                                        refGradient(e));
     });
   }
 }
@@ -354,6 +362,26 @@ ExplicitSolver::ExplicitSolver(const Mesh& mesh, LoadCase loads, SolverOptions o
     if (blk.type != ElementType::kDiscrete) continue;
     const DiscreteProperty& d = mesh_.discretes[mesh_.parts[blk.part].section];
     discreteSlope_[b] = d.curve.empty() ? 0.0 : discrete::maxSlope(d.curve);
+  }
+  // The one-point hexes' reference gradients (ElementBlock::refGradient) must be those of
+  // mesh.X now, bitwise: the kernel reads them instead of recomputing them every step.
+  for (int b = 0; b < static_cast<int>(mesh_.blocks.size()); ++b) {
+    if (!needsReferenceGradient(mesh_, b)) continue;
+    const ElementBlock& blk = mesh_.blocks[b];
+    const std::string part = "part '" + mesh_.parts[blk.part].name + "'";
+    if (blk.refGradient.size() != 24 * static_cast<std::size_t>(blk.size()))
+      throw InputError(part + ": ElementBlock::refGradient holds " +
+                       std::to_string(blk.refGradient.size()) + " values, expected 24 per element (" +
+                       std::to_string(blk.size()) + " elements): build the mesh with MeshBuilder::build "
+                       "or call fe::refreshReferenceGradients");
+    double b0[24];
+    for (int e = 0; e < blk.size(); ++e) {
+      hex8::referenceGradient(mesh_.X.data(), &blk.conn[8 * e], b0);
+      if (!std::equal(b0, b0 + 24, blk.refGradient.begin() + 24 * static_cast<std::ptrdiff_t>(e)))
+        throw InputError(part + " element " + std::to_string(blk.elementIds[e]) +
+                         ": ElementBlock::refGradient is not the gradient of the reference coordinates "
+                         "Mesh::X (X changed after MeshBuilder::build): call fe::refreshReferenceGradients");
+    }
   }
   if (!(options_.dtSafety > 0 && options_.dtSafety <= 1))
     throw InputError("solver: dtSafety must be in (0, 1]");

@@ -245,6 +245,9 @@ void HybridCase::translate(const Vec3& dx) {
   auto& X = body_->mesh.X;
   for (std::size_t k = 0; k < X.size(); k += 3)
     for (int c = 0; c < 3; ++c) X[k + static_cast<std::size_t>(c)] += dx[c];
+  // The one-point hexes' reference gradients b⁰ = ∂V/∂X do not change under a translation, but
+  // they are recomputed from the new X so that they are bitwise those of X (the solver checks).
+  fe::refreshReferenceGradients(body_->mesh);
   for (auto& l : body_->landmarks) l.p_G += dx;
   body_->com_G += dx;
   for (const auto& rcs : body_->rigid_contacts)

@@ -17,6 +17,14 @@ double referenceVolume(const double* X, const int* nodes) {
   return volumeFromGradient(xe, b);
 }
 
+void referenceGradient(const double* X, const int* nodes, double* b0) {
+  double xe[3][8], b[3][8];
+  gather(X, nodes, xe);
+  volumeGradient(xe, b);
+  for (int i = 0; i < 3; ++i)
+    for (int I = 0; I < 8; ++I) b0[8 * i + I] = b[i][I];
+}
+
 double characteristicLength(const double* x, const int* nodes, bool faceArea) {
   double xe[3][8], b[3][8];
   gather(x, nodes, xe);

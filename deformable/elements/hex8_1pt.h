@@ -51,6 +51,9 @@ namespace costa::fe::hex8 {
 
 /// Lumped (equal-split) nodal mass of one element: ρ₀ V₀ / 8 per node [kg].
 double referenceVolume(const double* X, const int* nodes);
+/// Reference mean gradient b⁰_iI = ∂V/∂X_iI [m²] at coordinates X (3 per node), component i of
+/// node I in b0[8i + I] (ElementBlock::refGradient; the kernel's F̄ = Σ_I x_I ⊗ b⁰_I / V₀).
+void referenceGradient(const double* X, const int* nodes, double* b0);
 /// Characteristic length [m] at coordinates x (3 per node); see hex8_geometry.h.
 double characteristicLength(const double* x, const int* nodes, bool faceArea = false);
 
@@ -69,6 +72,9 @@ struct HexLane {
   double* Qhg = nullptr;      ///< 12 generalised hourglass forces (stiffness form)
   const int* nodes = nullptr; ///< 8 node indices
   double V0 = 0;              ///< reference volume [m³]
+  /// Reference mean gradient b⁰ (24: component i of node I at 8i + I; referenceGradient,
+  /// ElementBlock::refGradient) [m²]: NeedsDeformationGradient<M> only, else unread.
+  const double* b0 = nullptr;
 };
 
 
@@ -119,17 +125,13 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
     k.dt = in.dt;
     k.J = V[l] / e.V0;
     [[maybe_unused]] Eigen::Matrix3d Bdev;  // J_V F̄⁻ᵀ (UsesFBar: the deviatoric force map)
-    [[maybe_unused]] double b0[3][8];
+    [[maybe_unused]] const double* b0 = e.b0;  // b⁰_jI at b0[8j + I], constant (set-up)
     if constexpr (NeedsDeformationGradient<M>::value) {
       // F̄ = Σ_I x_I ⊗ b⁰_I / V₀ (uniform-strain deformation gradient).
-      double X0[3][8];
-      for (int I = 0; I < 8; ++I)
-        for (int i = 0; i < 3; ++i) X0[i][I] = in.X[3 * e.nodes[I] + i];
-      volumeGradient(X0, b0);
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
           double sum = 0;
-          for (int I = 0; I < 8; ++I) sum += g.xn[i][I][l] * b0[j][I];
+          for (int I = 0; I < 8; ++I) sum += g.xn[i][I][l] * b0[8 * j + I];
           k.F(i, j) = sum / e.V0;
         }
       if constexpr (UsesFBar<M>::value) {
@@ -140,7 +142,7 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) {
             double sd = 0;
-            for (int I = 0; I < 8; ++I) sd += g.vv[i][I][l] * b0[j][I];
+            for (int I = 0; I < 8; ++I) sd += g.vv[i][I][l] * b0[8 * j + I];
             Fdot(i, j) = sd / e.V0;
           }
         const Eigen::Matrix3d Fm = k.F - (0.5 * in.dt) * Fdot;
@@ -184,7 +186,7 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
       Eigen::Matrix3d sdev;
       sdev << st[0] - pm, st[3], st[5], st[3], st[1] - pm, st[4], st[5], st[4], st[2] - pm;
       for (int I = 0; I < 8; ++I) {
-        const Eigen::Vector3d B = Bdev * Eigen::Vector3d(b0[0][I], b0[1][I], b0[2][I]);
+        const Eigen::Vector3d B = Bdev * Eigen::Vector3d(b0[I], b0[8 + I], b0[16 + I]);
         const Eigen::Vector3d d =
             sdev * (B - Eigen::Vector3d(g.b[0][I][l], g.b[1][I][l], g.b[2][I][l]));
         for (int i = 0; i < 3; ++i) devForce[i][I][l] = d(i);
@@ -232,11 +234,19 @@ inline void onePointForceBatch(const typename M::Params& p, const HexLane<M>* la
 
 /// Internal force of one element (a batch of one): adds f_int to `f` (3 per node) and updates
 /// the point's stress/history and the element's hourglass forces `Qhg` (12, stiffness forms).
+/// `b0`: the element's reference mean gradient (HexLane::b0); nullptr: computed here from in.X.
 template <class M, HourglassForm HG>
 inline ElementResult onePointForce(const typename M::Params& p, typename M::History& h,
                                    Voigt6& stress, double* Qhg, const int* nodes, double V0,
-                                   const SolidStepInputs& in, double* f) {
-  HexLane<M> lane{&h, &stress, Qhg, nodes, V0};
+                                   const SolidStepInputs& in, double* f,
+                                   const double* b0 = nullptr) {
+  [[maybe_unused]] double own[24];
+  if constexpr (NeedsDeformationGradient<M>::value)
+    if (!b0) {
+      referenceGradient(in.X, nodes, own);
+      b0 = own;
+    }
+  HexLane<M> lane{&h, &stress, Qhg, nodes, V0, b0};
   ElementResult r;
   onePointForceBatch<M, HG>(p, &lane, 1, in, f, &r);
   return r;

@@ -387,3 +387,147 @@ TEST(MeshBuilder, RejectsBadElements) {
 
 }  // namespace
 }  // namespace costa::fe
+
+// ---- the one-point hexes' stored reference gradient (ElementBlock::refGradient) ---------------
+
+namespace costa::fe {
+namespace {
+
+/// The organs' Guccione heart card (models/organs; tests/deformable/test_energy_positivity.cpp).
+SolidMaterial guccioneCard() {
+  return solidMaterial(makeMaterial("guccione_heart",
+                                    {{"RO", 1050.0}, {"K", 2.2e9}, {"C", 880.0}, {"B1", 18.5},
+                                     {"B2", 3.58}, {"B3", 1.63}, {"AX", 0.6}, {"AY", 0.0}, {"AZ", 0.8}},
+                                    "test"));
+}
+
+/// Three parts: a 2×2×2 block of elastic one-point hexes (part 0), eight separate Guccione
+/// one-point hexes (part 1; separate, so that each node's force comes from one element), a
+/// 2×2×2 block of Guccione selective-reduced hexes (part 2). The Guccione one-point elements'
+/// nodes are displaced pseudo-randomly by up to 12 % of the edge (distorted elements).
+Mesh referenceGradientMesh() {
+  MeshBuilder b;
+  const int el = b.addMaterial("elastic", elastic(1000, 1e7, 0.45));
+  const int gu = b.addMaterial("guccione", guccioneCard());
+  const int p0 = b.addPart(test_mesh::part("elastic_1pt", el, ElementType::kHex8OnePoint));
+  const int p1 = b.addPart(test_mesh::part("guccione_1pt", gu, ElementType::kHex8OnePoint));
+  const int p2 = b.addPart(test_mesh::part("guccione_sri", gu, ElementType::kHex8Selective));
+  addBoxMesh(b, p0, ElementType::kHex8OnePoint, {0, 0, 0}, {0.02, 0.02, 0.02}, 2, 2, 2);
+  Lcg r;
+  constexpr double h = 0.01;  // edge [m]
+  for (int k = 0; k < 8; ++k) {
+    std::vector<int> nodes;
+    for (int I = 0; I < 8; ++I)
+      nodes.push_back(b.addNode(0.1 + 2 * h * k + 0.5 * h * (1 + hex8::kXi[I]) + 0.12 * h * r.next(),
+                                0.5 * h * (1 + hex8::kEta[I]) + 0.12 * h * r.next(),
+                                0.5 * h * (1 + hex8::kZeta[I]) + 0.12 * h * r.next()));
+    b.addElement(p1, nodes);
+  }
+  addBoxMesh(b, p2, ElementType::kHex8Selective, {0.3, 0, 0}, {0.02, 0.02, 0.02}, 2, 2, 2);
+  return b.build();
+}
+
+// Only one-point hexes whose material reads F store b⁰ (the elastic hexes pay no memory), and
+// it is ∂V/∂X of the reference coordinates: F̄(X) = Σ_I X_I ⊗ b⁰_I / V₀ = I (FB's uniform
+// gradient is exact for linear fields), ⅓ Σ X·b⁰ = V₀.
+TEST(HexReferenceGradient, StoredOnlyForOnePointHexesWhoseMaterialReadsF) {
+  const Mesh m = referenceGradientMesh();
+  ASSERT_EQ(m.blocks.size(), 3u);
+  EXPECT_TRUE(m.blocks[0].refGradient.empty());
+  EXPECT_TRUE(m.blocks[2].refGradient.empty());
+  const ElementBlock& blk = m.blocks[1];
+  ASSERT_EQ(blk.refGradient.size(), 24u * blk.size());
+  for (int e = 0; e < blk.size(); ++e) {
+    const double* b0 = &blk.refGradient[24 * e];
+    const int* nodes = &blk.conn[8 * e];
+    double V = 0;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        double F = 0;
+        for (int I = 0; I < 8; ++I) F += m.X[3 * nodes[I] + i] * b0[8 * j + I];
+        EXPECT_NEAR(F / blk.refVolume[e], i == j ? 1.0 : 0.0, 1e-12) << "element " << e;
+      }
+      for (int I = 0; I < 8; ++I) V += m.X[3 * nodes[I] + i] * b0[8 * i + I] / 3.0;
+    }
+    EXPECT_NEAR(V, blk.refVolume[e], 1e-12 * blk.refVolume[e]);
+  }
+}
+
+// Reference coordinates changed after MeshBuilder::build without refreshReferenceGradients: the
+// solver refuses the mesh, naming the part, the element and the fix; after the refresh the stored
+// gradient of a rotated mesh is the rotated gradient, b⁰' = R b⁰.
+TEST(HexReferenceGradient, SolverRefusesGradientsOfOtherCoordinates) {
+  Mesh m = referenceGradientMesh();
+  const std::vector<double> b0 = m.blocks[1].refGradient;
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  for (int n = 0; n < m.nodeCount(); ++n) {
+    const double x = m.X[3 * n], y = m.X[3 * n + 1];
+    m.X[3 * n] = c * x - s * y;
+    m.X[3 * n + 1] = s * x + c * y;
+  }
+  try {
+    ExplicitSolver solver(m, LoadCase{});
+    ADD_FAILURE() << "a stale reference gradient was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("guccione_1pt"), std::string::npos) << what;
+    EXPECT_NE(what.find("refreshReferenceGradients"), std::string::npos) << what;
+  }
+  refreshReferenceGradients(m);
+  EXPECT_NO_THROW(ExplicitSolver(m, LoadCase{}));
+  const std::vector<double>& b1 = m.blocks[1].refGradient;
+  for (std::size_t e = 0; e < b0.size() / 24; ++e)
+    for (int I = 0; I < 8; ++I) {
+      const double* a = &b0[24 * e];
+      const double* r = &b1[24 * e];
+      const double scale = std::abs(a[I]) + std::abs(a[8 + I]) + std::abs(a[16 + I]);
+      EXPECT_NEAR(r[I], c * a[I] - s * a[8 + I], 1e-12 * scale);
+      EXPECT_NEAR(r[8 + I], s * a[I] + c * a[8 + I], 1e-12 * scale);
+      EXPECT_NEAR(r[16 + I], a[16 + I], 1e-12 * scale);
+    }
+}
+
+// The solver's one-point kernel with the stored b⁰ gives bitwise the forces of the kernel that
+// computes b⁰ from X itself (onePointForce without b0, the form before the gradient was stored):
+// one internal-force pass of the distorted Guccione block at a deformed, moving state.
+TEST(HexReferenceGradient, StoredGradientGivesBitwiseTheRecomputedForces) {
+  const Mesh m = referenceGradientMesh();
+  const ExplicitSolver solver(m, LoadCase{});
+  State s = solver.initialState();
+  Lcg r;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    s.x[i] = m.X[i] * (1.0 + 0.05 * (i % 3 == 0)) + 2e-4 * r.next();
+    s.v[i] = 0.3 * r.next();
+  }
+  s.dtPrevious = 1e-7;
+  solver.internalForces(s);
+  const ElementBlock& blk = m.blocks[1];
+  const Part& part = m.parts[blk.part];
+  const Guccione::Params p = std::get<MaterialCardOf<Guccione>>(m.materials[part.material]).params;
+  const SolidStepInputs in{m.X.data(), s.x.data(), s.v.data(), s.dtPrevious,
+                           part.bulkViscosityLinear, part.bulkViscosityQuadratic,
+                           part.hourglassCoefficient, solver.options().hexFaceAreaLength};
+  std::vector<double> f(s.x.size(), 0.0);
+  for (int e = 0; e < blk.size(); ++e) {
+    Guccione::History h{};
+    Voigt6 stress{};
+    double Q[12] = {};
+    const ElementResult res = hex8::onePointForce<Guccione, HourglassForm::kViscous>(
+        p, h, stress, Q, &blk.conn[8 * e], blk.refVolume[e], in, f.data());
+    ASSERT_FALSE(res.failed) << e;
+    EXPECT_EQ(stress, s.blocks[1].stress[e]) << "element " << e;
+  }
+  std::vector<char> inBlock(m.nodeCount(), 0);
+  for (const int n : blk.conn) inBlock[n] = 1;
+  int compared = 0;
+  for (int n = 0; n < m.nodeCount(); ++n) {
+    if (!inBlock[n]) continue;
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(f[3 * n + i], s.fInt[3 * n + i]) << "node " << n;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 64);
+  EXPECT_GT(std::abs(f[3 * blk.conn[0]]), 0.0);
+}
+
+}  // namespace
+}  // namespace costa::fe
