@@ -10,12 +10,21 @@
 
 namespace costa::fe {
 
-/// Whether a material reads PointKinematics::F. Hypoelastic materials only need L, so the
-/// kernels skip computing F from the reference geometry for them.
+/// Whether a material reads PointKinematics::F. Hypoelastic (rate-form) materials only need L,
+/// so the kernels skip computing F from the reference geometry for them, and their one-point hex
+/// blocks store no reference gradient (mesh.h ElementBlock::refGradient). Only Guccione,
+/// simplified rubber and lung read F (their updateStress); a new material reads F unless it says
+/// otherwise here.
 template <class M>
 struct NeedsDeformationGradient : std::true_type {};
 template <>
 struct NeedsDeformationGradient<LinearElastic> : std::false_type {};
+template <>
+struct NeedsDeformationGradient<ElasticFailure> : std::false_type {};
+template <>
+struct NeedsDeformationGradient<PiecewiseLinearPlasticity> : std::false_type {};
+template <>
+struct NeedsDeformationGradient<Viscoelastic> : std::false_type {};
 
 /// Whether a material's stress is a function of the deformation gradient F (hyperelastic, total
 /// Lagrangian: Guccione, simplified rubber, lung), so that the selective-reduced hex gives it the

@@ -403,7 +403,8 @@ SolidMaterial guccioneCard() {
 
 /// Three parts: a 2×2×2 block of elastic one-point hexes (part 0), eight separate Guccione
 /// one-point hexes (part 1; separate, so that each node's force comes from one element), a
-/// 2×2×2 block of Guccione selective-reduced hexes (part 2). The Guccione one-point elements'
+/// 2×2×2 block of Guccione selective-reduced hexes (part 2), a 2×2×2 block of J2-plasticity
+/// one-point hexes (part 3). The Guccione one-point elements'
 /// nodes are displaced pseudo-randomly by up to 12 % of the edge (distorted elements).
 Mesh referenceGradientMesh() {
   MeshBuilder b;
@@ -424,17 +425,24 @@ Mesh referenceGradientMesh() {
     b.addElement(p1, nodes);
   }
   addBoxMesh(b, p2, ElementType::kHex8Selective, {0.3, 0, 0}, {0.02, 0.02, 0.02}, 2, 2, 2);
+  // Part 3: one-point hexes of a rate-form material (J2 plasticity: reads L only).
+  const int pl = b.addMaterial("plasticity", solidMaterial(makeMaterial(
+      "piecewise_linear_plasticity", {{"RO", 2000}, {"E", 14.7e9}, {"PR", 0.3}, {"SIGY", 100.7e6},
+                                      {"ETAN", 1.94e9}, {"FAIL", 0.0}}, "test")));
+  const int p3 = b.addPart(test_mesh::part("plasticity_1pt", pl, ElementType::kHex8OnePoint));
+  addBoxMesh(b, p3, ElementType::kHex8OnePoint, {0.4, 0, 0}, {0.02, 0.02, 0.02}, 2, 2, 2);
   return b.build();
 }
 
-// Only one-point hexes whose material reads F store b⁰ (the elastic hexes pay no memory), and
-// it is ∂V/∂X of the reference coordinates: F̄(X) = Σ_I X_I ⊗ b⁰_I / V₀ = I (FB's uniform
-// gradient is exact for linear fields), ⅓ Σ X·b⁰ = V₀.
+// Only one-point hexes whose material reads F store b⁰ (elastic and plasticity hexes pay no
+// memory), and it is ∂V/∂X of the reference coordinates: F̄(X) = Σ_I X_I ⊗ b⁰_I / V₀ = I (FB's
+// uniform gradient is exact for linear fields), ⅓ Σ X·b⁰ = V₀.
 TEST(HexReferenceGradient, StoredOnlyForOnePointHexesWhoseMaterialReadsF) {
   const Mesh m = referenceGradientMesh();
-  ASSERT_EQ(m.blocks.size(), 3u);
-  EXPECT_TRUE(m.blocks[0].refGradient.empty());
-  EXPECT_TRUE(m.blocks[2].refGradient.empty());
+  ASSERT_EQ(m.blocks.size(), 4u);
+  EXPECT_TRUE(m.blocks[0].refGradient.empty());  // elastic
+  EXPECT_TRUE(m.blocks[2].refGradient.empty());  // selective-reduced hexes
+  EXPECT_TRUE(m.blocks[3].refGradient.empty());  // plasticity (rate form)
   const ElementBlock& blk = m.blocks[1];
   ASSERT_EQ(blk.refGradient.size(), 24u * blk.size());
   for (int e = 0; e < blk.size(); ++e) {
