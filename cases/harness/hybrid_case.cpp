@@ -478,6 +478,11 @@ std::string HybridCase::snapshotPartName(std::size_t i) const {
   return "skeleton (rigid links and free obstacles: kinetic + gravity + joint springs)";
 }
 
+// The per-element copy (s.element) is what names the element grown most since the previous
+// checkpoint in a jump or blow-up diagnosis; it is kept because it is cheap: 19 checkpoints of
+// the coarse kroell 6.67 thorax run to 3 ms copied in 0.09-0.10 ms in all, 5e-6 of the run's 20 s
+// (`pendulum --setup kroell --speed 6.67 --resolution coarse --deformable thorax --threads 1
+// --end-time 0.003`, timed around the loop, 2026-12-14).
 void HybridCase::takeSnapshot(EnergySnapshot& s) {
   partEnergies(snap_pe_);
   const std::size_t np = snap_pe_.kinetic.size(), nc = snap_pe_.cavity_energy.size();
