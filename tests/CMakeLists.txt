@@ -17,6 +17,14 @@ function(costa_add_test name)
     ENVIRONMENT "OMP_NUM_THREADS=1" ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:PASSIVE")
 endfunction()
 
+# The counting global operator new/delete of the no-allocation tests (common/allocation_counter.h),
+# an object library so that its objects (the replacement functions) always join the executable.
+# GCC 12 flags the free() in the replacement operator delete as mismatched: a false positive for a
+# replacement function, silenced here only.
+add_library(costa_test_allocation_counter OBJECT common/allocation_counter.cpp)
+target_link_libraries(costa_test_allocation_counter PRIVATE costa_warnings)
+target_compile_options(costa_test_allocation_counter PRIVATE -Wno-mismatched-new-delete)
+
 # Every layer's tests; a missing folder is a configure error, not a silently skipped layer.
 foreach(layer core analysis materials deformable deformable_io structural rigid contact couplings
               models_skeleton models_thorax models_tissue models_organs models_shoulder models_body cases

@@ -1,26 +1,10 @@
 // Hot-loop rule: updateStress allocates nothing (checked by counting global operator new
-// calls while it runs) — for every material.
+// calls while it runs, tests/common/allocation_counter.h) — for every material.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "material_driver.h"
 #include "sample_materials.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/common/allocation_counter.h"
 
 namespace costa::fe {
 namespace {
@@ -41,15 +25,13 @@ TYPED_TEST(MaterialNoAllocation, UpdateStressDoesNotAllocate) {
   k.dt = 1e-6;
   k.L = G / (1000 * k.dt);
   Voigt6 out{};
-  g_allocations = 0;
-  g_counting = true;
+  test_support::AllocationCounter counter;
   for (int i = 1; i <= 1000; ++i) {
     k.F = Eigen::Matrix3d::Identity() + G * (i / 1000.0);
     k.J = k.F.determinant();
     TypeParam::updateStress(params, h, k, out);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(counter.stop(), 0);
   EXPECT_GT(voigtToMatrix(out).norm(), 0.0);
 }
 

@@ -15,7 +15,6 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME rigid.GebodUrdfIsGenerated
     COMMAND sh -c "${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/models/gebod/make_urdf.py | diff - ${CMAKE_SOURCE_DIR}/models/gebod/gebod_m50.urdf")
 endif()
-# Counts allocations by replacing global operator new/delete (malloc/free): GCC 12 flags the free()
-# in the replacement as mismatched, a false positive for a replacement function.
-costa_add_test(test_rigid_no_allocation SOURCES test_no_allocation.cpp LIBS costa_models costa_rigid)
-set_source_files_properties(test_no_allocation.cpp PROPERTIES COMPILE_OPTIONS "-Wno-mismatched-new-delete")
+# Counts allocations with the replaced global operator new of tests/common/allocation_counter.h.
+costa_add_test(test_rigid_no_allocation SOURCES test_no_allocation.cpp
+  LIBS costa_models costa_rigid costa_test_allocation_counter)

@@ -1,30 +1,16 @@
 // Hot-loop rule for the skeleton queries a coupled run makes every step (couplings
 // CoupledSimulation::step: energy() before and after the rigid step; cases/harness HybridCase:
 // kineticEnergy() and the joint rates for the dampers' work): they allocate nothing (counted by
-// replacing the global operator new), and the array forms give the vector forms' values.
+// replacing the global operator new, tests/common/allocation_counter.h), and the array forms
+// give the vector forms' values.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "rigid/skeleton.h"
 #include "test_util.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/common/allocation_counter.h"
 
 namespace costa::rigid {
 
@@ -42,8 +28,7 @@ TEST(SkeletonNoAllocation, EnergyKineticEnergyAndJointArraysDoNotAllocate) {
   const Energy e_first = sk.energy();  // any lazy Simbody cache is realized here
   ASSERT_GT(e_first.joint_spring, 0.0);
   double sum = 0, q[3], qd[3];
-  g_allocations = 0;
-  g_counting = true;
+  test_support::AllocationCounter counter;
   const Energy e = sk.energy();
   const double T = sk.kineticEnergy();
   for (std::size_t j = 0; j < sk.joints().size(); ++j) {
@@ -52,8 +37,7 @@ TEST(SkeletonNoAllocation, EnergyKineticEnergyAndJointArraysDoNotAllocate) {
     for (int i = 0; i < n; ++i) sum += q[i];
     for (int i = 0; i < m; ++i) sum += qd[i];
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(counter.stop(), 0);
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_EQ(T, e.kinetic);
   EXPECT_EQ(e.kinetic, e_first.kinetic);
