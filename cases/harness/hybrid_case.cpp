@@ -245,6 +245,9 @@ void HybridCase::translate(const Vec3& dx) {
   auto& X = body_->mesh.X;
   for (std::size_t k = 0; k < X.size(); k += 3)
     for (int c = 0; c < 3; ++c) X[k + static_cast<std::size_t>(c)] += dx[c];
+  // The one-point hexes' reference gradients b⁰ = ∂V/∂X do not change under a translation, but
+  // they are recomputed from the new X so that they are bitwise those of X (the solver checks).
+  fe::refreshReferenceGradients(body_->mesh);
   for (auto& l : body_->landmarks) l.p_G += dx;
   body_->com_G += dx;
   for (const auto& rcs : body_->rigid_contacts)
@@ -475,6 +478,11 @@ std::string HybridCase::snapshotPartName(std::size_t i) const {
   return "skeleton (rigid links and free obstacles: kinetic + gravity + joint springs)";
 }
 
+// The per-element copy (s.element) is what names the element grown most since the previous
+// checkpoint in a jump or blow-up diagnosis; it is kept because it is cheap: 19 checkpoints of
+// the coarse kroell 6.67 thorax run to 3 ms copied in 0.09-0.10 ms in all, 5e-6 of the run's 20 s
+// (`pendulum --setup kroell --speed 6.67 --resolution coarse --deformable thorax --threads 1
+// --end-time 0.003`, timed around the loop, 2026-12-14).
 void HybridCase::takeSnapshot(EnergySnapshot& s) {
   partEnergies(snap_pe_);
   const std::size_t np = snap_pe_.kinetic.size(), nc = snap_pe_.cavity_energy.size();
