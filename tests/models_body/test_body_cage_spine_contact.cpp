@@ -157,6 +157,23 @@ TEST(CageSpineContact, WiredOnlyWithTheOptionOnEachThoracicVertebraNoSlaveTiedOr
   }
 }
 
+namespace {
+
+// The cage-spine contact of the body on the T7 primitive, on body 0 of a one-body skeleton, with
+// every node of `mesh` a slave (models/body/cage_spine_contact.h's penalty and damping).
+couplings::RigidContactSpec t7Contact(const fe::Mesh& mesh, double damping_ratio) {
+  couplings::RigidContactSpec c;
+  c.name = "cage_spine_T7";
+  c.segment = 0;
+  c.primitive = t7Primitive().shape;
+  c.soft_scale = kCageSpineSoftScale;
+  c.damping_ratio = damping_ratio;
+  for (int i = 0; i < mesh.nodeCount(); ++i) c.nodes.push_back(i);
+  return c;
+}
+
+}  // namespace
+
 // One hex, at rest, its corner node pressed δ = 0.5 mm radially into the T7 primitive (axis along
 // z here: the body's frame O is placed on the free body's origin, identity); only that node
 // inside. After one step (no gravity, the hex undeformed: no internal force):
@@ -170,13 +187,7 @@ TEST(CageSpineContact, NodePressedIntoAVertebraGetsThePenaltyForceAndTheVertebra
   const double M = 0.05;  // the free body [kg] (a mid-thoracic vertebra is ~ 40–60 g)
   rigid::Skeleton sk = couplings::test::oneBody("cage_t7", M, Vec3(1e-5, 1e-5, 1e-5), Vec3::Zero());
   fe::Mesh mesh = couplings::test::elasticBox({R - delta, 0.0, 0.0}, {L, L, 2 * L}, 1, 1, 1, 1000, 1e6, 0.3);
-  couplings::RigidContactSpec c;
-  c.name = "cage_spine_T7";
-  c.segment = 0;
-  c.primitive = q.shape;
-  c.soft_scale = kCageSpineSoftScale;
-  c.damping_ratio = kCageSpineDampingRatio;
-  for (int i = 0; i < mesh.nodeCount(); ++i) c.nodes.push_back(i);
+  const couplings::RigidContactSpec c = t7Contact(mesh, kCageSpineDampingRatio);
   int inside = -1, count = 0;
   for (int i = 0; i < mesh.nodeCount(); ++i)
     if (couplings::penetration(c.primitive, at(mesh.X, i)).depth_m > 0) {
@@ -225,13 +236,7 @@ Bounce bounce(double zeta) {
   fe::LoadCase lc;
   lc.initialVelocityAll = {-v0, 0, 0};
   fe::ExplicitSolver solver(mesh, lc);
-  couplings::RigidContactSpec c;
-  c.name = "cage_spine_T7";
-  c.segment = 0;
-  c.primitive = q.shape;
-  c.soft_scale = kCageSpineSoftScale;
-  c.damping_ratio = zeta;
-  for (int i = 0; i < mesh.nodeCount(); ++i) c.nodes.push_back(i);
+  const couplings::RigidContactSpec c = t7Contact(mesh, zeta);
   couplings::CoupledSimulation sim(solver, sk, solver.initialState(), {}, {c});
   auto vx = [&]() {
     double p = 0, mm = 0;

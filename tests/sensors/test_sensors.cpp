@@ -344,38 +344,53 @@ fe::ElasticFailure::Params ribBoneAt100MPa() {
   return ef;
 }
 
+/// The fracture tests' cantilever rib: the cantilever of tests/structural
+/// SectionFracturesThroughErodesAndEnergyBalances named as a rib ("rib5_right"), n = 10 beams
+/// over L = 0.2 m along x, clamped at its head (x = 0), its tip driven sideways (y, curve 0 → 2 over 1 ms) and
+/// along x (0 → 0.05), PrescribedMotion's default kind (velocity, m/s).
+struct CantileverRib {
+  static constexpr int n = 10;
+  static constexpr double L = 0.2;  // [m]
+  std::vector<int> nodes;
+  fe::Mesh mesh;
+  fe::LoadCase lc;
+  CantileverRib() {
+    fe::MeshBuilder mb;
+    const int mat = mb.addMaterial("rib", fe::MaterialCardOf<fe::ElasticFailure>{ribBoneAt100MPa()});
+    const int sec = mb.addBeamSection(fe::circularSection(0.005, 3, 8));
+    fe::Part p;
+    p.name = "rib5_right";
+    p.material = mat;
+    p.type = fe::ElementType::kBeam2;
+    p.section = sec;
+    const int part = mb.addPart(p);
+    for (int i = 0; i <= n; ++i) nodes.push_back(mb.addNode(L * i / n, 0, 0));
+    for (int i = 0; i < n; ++i)
+      mb.addBeam(part, nodes[static_cast<std::size_t>(i)], nodes[static_cast<std::size_t>(i) + 1], {0, 1, 0});
+    mesh = mb.build();
+    lc.fixed.push_back({nodes[0], -1});
+    lc.fixedRotations.push_back({nodes[0], -1});
+    fe::PrescribedMotion pm;
+    pm.node = nodes.back();
+    pm.dof = 1;
+    pm.curve = LoadCurve({0, 1e-3, 1}, {0, 2, 2});
+    lc.prescribed.push_back(pm);
+    pm.dof = 0;
+    pm.curve = LoadCurve({0, 1e-3, 1}, {0, 0.05, 0.05});
+    lc.prescribed.push_back(pm);
+  }
+};
+
 TEST(Fractures, ARibThatErodesGivesOneEventWithItsRibSideAndPosition) {
   // The cantilever of tests/structural SectionFracturesThroughErodesAndEnergyBalances (rib
   // material, E = 26 GPa, tensile failure 100 MPa), named as a rib: clamped at its head (x = 0),
   // its tip driven sideways; the root element erodes first: rib 5, right, element 0,
   // s/L = 0.5/10 = 0.05 from the head. Measured from the tip instead: 0.95.
-  fe::MeshBuilder mb;
-  const int mat = mb.addMaterial("rib", fe::MaterialCardOf<fe::ElasticFailure>{ribBoneAt100MPa()});
-  const int sec = mb.addBeamSection(fe::circularSection(0.005, 3, 8));
-  fe::Part p;
-  p.name = "rib5_right";
-  p.material = mat;
-  p.type = fe::ElementType::kBeam2;
-  p.section = sec;
-  const int part = mb.addPart(p);
-  const int n = 10;
-  const double L = 0.2;
-  std::vector<int> nodes;
-  for (int i = 0; i <= n; ++i) nodes.push_back(mb.addNode(L * i / n, 0, 0));
-  for (int i = 0; i < n; ++i) mb.addBeam(part, nodes[static_cast<std::size_t>(i)], nodes[static_cast<std::size_t>(i) + 1], {0, 1, 0});
-  const fe::Mesh mesh = mb.build();
-  fe::LoadCase lc;
-  lc.fixed.push_back({nodes[0], -1});
-  lc.fixedRotations.push_back({nodes[0], -1});
-  fe::PrescribedMotion pm;
-  pm.node = nodes.back();
-  pm.dof = 1;
-  pm.curve = LoadCurve({0, 1e-3, 1}, {0, 2, 2});
-  lc.prescribed.push_back(pm);
-  pm.dof = 0;
-  pm.curve = LoadCurve({0, 1e-3, 1}, {0, 0.05, 0.05});
-  lc.prescribed.push_back(pm);
-  fe::ExplicitSolver solver(mesh, lc);
+  const CantileverRib rib;
+  const int n = CantileverRib::n;
+  const std::vector<int>& nodes = rib.nodes;
+  const fe::Mesh& mesh = rib.mesh;
+  fe::ExplicitSolver solver(mesh, rib.lc);
   fe::State s = solver.initialState();
   FractureMonitor from_head(mesh, mesh.X);  // default: the end of smaller x is the head
   FractureMonitor from_tip(mesh, mesh.X, {{"rib5_right", nodes.back()}});
@@ -417,33 +432,10 @@ TEST(Fractures, ARibThatErodesGivesOneEventWithItsRibSideAndPosition) {
 // finds a failed point (the scan being what onsetReached did before), no later than the first
 // erosion.
 TEST(Fractures, OnsetIsTheStepOfTheFirstFailedPointWithoutAScan) {
-  fe::MeshBuilder mb;
-  const int mat = mb.addMaterial("rib", fe::MaterialCardOf<fe::ElasticFailure>{ribBoneAt100MPa()});
-  const int sec = mb.addBeamSection(fe::circularSection(0.005, 3, 8));
-  fe::Part p;
-  p.name = "rib5_right";
-  p.material = mat;
-  p.type = fe::ElementType::kBeam2;
-  p.section = sec;
-  const int part = mb.addPart(p);
-  const int n = 10;
-  const double L = 0.2;
-  std::vector<int> nodes;
-  for (int i = 0; i <= n; ++i) nodes.push_back(mb.addNode(L * i / n, 0, 0));
-  for (int i = 0; i < n; ++i) mb.addBeam(part, nodes[static_cast<std::size_t>(i)], nodes[static_cast<std::size_t>(i) + 1], {0, 1, 0});
-  const fe::Mesh mesh = mb.build();
-  fe::LoadCase lc;
-  lc.fixed.push_back({nodes[0], -1});
-  lc.fixedRotations.push_back({nodes[0], -1});
-  fe::PrescribedMotion pm;
-  pm.node = nodes.back();
-  pm.dof = 1;
-  pm.curve = LoadCurve({0, 1e-3, 1}, {0, 2, 2});
-  lc.prescribed.push_back(pm);
-  pm.dof = 0;
-  pm.curve = LoadCurve({0, 1e-3, 1}, {0, 0.05, 0.05});
-  lc.prescribed.push_back(pm);
-  fe::ExplicitSolver solver(mesh, lc);
+  const CantileverRib rib;
+  const int n = CantileverRib::n;
+  const fe::Mesh& mesh = rib.mesh;
+  fe::ExplicitSolver solver(mesh, rib.lc);
   fe::State s = solver.initialState();
   FractureMonitor mon(mesh, mesh.X);
   const int np = mesh.blocks[0].pointsPerElement;
