@@ -31,6 +31,7 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.hourglass = s.text("hourglass", k.hourglass);
   k.hourglass_coefficient = s.number("hourglass_coefficient", k.hourglass_coefficient);
   k.cage_spine_contact = s.boolean("cage_spine_contact", k.cage_spine_contact);
+  k.mass_scaling_dt_s = s.number("mass_scaling_dt_s", k.mass_scaling_dt_s);
   k.erode_inverted_parts = s.text("erode_inverted_parts", k.erode_inverted_parts);
   k.energy_blowup_fraction = s.number("energy_blowup_fraction", k.energy_blowup_fraction);
   checkEnergyFraction(k.energy_blowup_fraction, "--set energy_blowup_fraction");
@@ -83,6 +84,7 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["hourglass"] = k.hourglass;
   into["hourglass_coefficient"] = k.hourglass_coefficient;
   into["cage_spine_contact"] = k.cage_spine_contact;
+  into["mass_scaling_dt_s"] = k.mass_scaling_dt_s;
   into["erode_inverted_parts"] = k.erode_inverted_parts;
   // JSON has no infinity: a disabled check is echoed as the string "inf".
   auto fraction = [](double x) { return std::isfinite(x) ? Json(x) : Json("inf"); };
@@ -118,6 +120,7 @@ void applyHybridBodyKeys(const HybridBodyKeys& k, models::BodyOptions& bo) {
   bo.hourglass = k.hourglass;
   bo.hourglass_coefficient = k.hourglass_coefficient;
   bo.cage_spine_contact = k.cage_spine_contact;
+  bo.mass_scaling_dt_s = k.mass_scaling_dt_s;
 }
 
 HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
@@ -142,6 +145,7 @@ HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
   k.hourglass = bo.hourglass;
   k.hourglass_coefficient = bo.hourglass_coefficient;
   k.cage_spine_contact = bo.cage_spine_contact;
+  k.mass_scaling_dt_s = bo.mass_scaling_dt_s;
   return k;
 }
 

@@ -54,6 +54,11 @@ struct HybridBodyKeys {
   /// wall) in contact with the thoracic vertebral bodies T1..T12 (models/body
   /// cage_spine_contact.h; the vertebrae take the reaction). Default true.
   bool cage_spine_contact = models::BodyOptions{}.cage_spine_contact;
+  /// BodyOptions::mass_scaling_dt_s [s]: > 0 adds mass to every FE element whose stable step is
+  /// below this target (deformable/mass_scaling.h, LS-DYNA DT2MS < 0 style); the added mass per
+  /// segment is summary.json's segment_masses[].added_kg and, per part, body.mass_scaling.
+  /// 0 (default): none. It changes the inertia of the scaled parts: a speed option, not physics.
+  double mass_scaling_dt_s = models::BodyOptions{}.mass_scaling_dt_s;
   /// Comma-separated FE part names (e.g. heart_blood,aorta_blood) whose INVERTED elements erode
   /// instead of stopping the run (a crash-code remedy, LS-DYNA *CONTROL_TIMESTEP ERODE restricted
   /// to parts; fe::SolverOptions::erodeInvertedParts). Not a BodyOptions field: it reaches the run
@@ -83,7 +88,7 @@ struct HybridBodyKeys {
 /// piecewise_linear_plasticity | plasticity_kindig_section | plasticity_kindig_failure,
 /// rib_failure_stress_Pa or cartilage_E_Pa < 0, sternocostal other than compliant | rigid,
 /// hourglass other than part | viscous | stiffness | shear_stiffness, hourglass_coefficient
-/// outside [0, 1], energy_blowup_fraction or energy_jump_fraction negative or NaN,
+/// outside [0, 1], mass_scaling_dt_s negative or not finite, energy_blowup_fraction or energy_jump_fraction negative or NaN,
 /// rib_profile_times_s not a comma-separated list of times >= 0, or (Settings) a value of the
 /// wrong type.
 void readHybridBodyKeys(Settings& s, HybridBodyKeys& keys);

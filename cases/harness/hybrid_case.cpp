@@ -941,6 +941,18 @@ Json HybridCase::bodyReport() const {
                     {"free_mass_kg", obstacles_[k].free_mass_kg}});
   Json warnings = Json::array();
   for (const auto& w : b.warnings) warnings.push_back(w);
+  // Selective mass scaling (BodyOptions::mass_scaling_dt_s): the target, the mass added in total
+  // and per FE part [kg] (only parts that got mass), the count of scaled elements.
+  Json scaling = nullptr;
+  if (b.mass_scaling.dtTarget > 0) {
+    Json perPart = Json::object();
+    for (std::size_t p = 0; p < b.mass_scaling.addedMassPerPart.size(); ++p)
+      if (b.mass_scaling.addedMassPerPart[p] > 0) perPart[mesh_->parts[p].name] = b.mass_scaling.addedMassPerPart[p];
+    scaling = {{"dt_target_s", b.mass_scaling.dtTarget},
+               {"added_kg", b.mass_scaling.addedMassTotal},
+               {"scaled_elements", b.mass_scaling.scaledElements},
+               {"added_kg_per_part", perPart}};
+  }
   return {{"model", "hybrid body (models/body)"},
           {"resolution", options_.body.resolution},
           {"deformable", defs},
@@ -950,6 +962,7 @@ Json HybridCase::bodyReport() const {
           {"skin_nodes", skin_.size()},
           {"rigid_contact_links", rigid_links_.size()},
           {"segment_masses", masses},
+          {"mass_scaling", scaling},
           {"obstacles", obst},
           {"warnings", warnings}};
 }

@@ -280,6 +280,8 @@ void checkBodyOptions(const BodyOptions& o, const std::string& key_prefix) {
     fail("hourglass_coefficient", "QM in [0, 1] (0 = each part's own), got " +
                                       std::to_string(o.hourglass_coefficient));
   if (o.threads < 1) fail("threads", ">= 1");
+  if (!(o.mass_scaling_dt_s >= 0) || !std::isfinite(o.mass_scaling_dt_s))
+    fail("mass_scaling_dt_s", ">= 0 s (0 = no mass scaling), got " + std::to_string(o.mass_scaling_dt_s));
   if (!(o.organ_glue_max_gap_m >= 0) || !std::isfinite(o.organ_glue_max_gap_m))
     fail("organ_glue_max_gap_m", ">= 0 m (0 = half the master's mean edge), got " +
                                      std::to_string(o.organ_glue_max_gap_m));

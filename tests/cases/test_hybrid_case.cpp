@@ -323,3 +323,35 @@ TEST(HybridCase, NoSourceNoBlowUpAndBadFractionsAreInputErrors) {
   }
   std::filesystem::remove_all(o.out_dir);
 }
+
+// Selective mass scaling through the case options (BodyOptions::mass_scaling_dt_s, the
+// `--set mass_scaling_dt_s` key): the body report (summary.json "body") names the target, the
+// added mass in total, per FE part and per segment (the three agree), and a run without it
+// reports none. Target 8 µs: above the coarse pelvis's own step (5.1 µs, costa describe --body).
+TEST(HybridCase, MassScalingIsReportedPerPartAndSegment) {
+  HybridCaseOptions o;
+  o.body.resolution = "coarse";
+  o.body.deformable = {"pelvis"};
+  o.body.gravity = false;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("costa_test_mass_scaling_" + std::to_string(::getpid()))).string();
+  {
+    HybridCase plain(o);
+    EXPECT_TRUE(plain.bodyReport()["mass_scaling"].is_null());
+  }
+  o.body.mass_scaling_dt_s = 8e-6;
+  HybridCase hc(o);
+  const Json r = hc.bodyReport();
+  const Json& ms = r["mass_scaling"];
+  ASSERT_TRUE(ms.is_object());
+  EXPECT_EQ(ms["dt_target_s"].get<double>(), 8e-6);
+  const double added = ms["added_kg"].get<double>();
+  EXPECT_GT(added, 0.0);
+  EXPECT_GT(ms["scaled_elements"].get<int>(), 0);
+  double perPart = 0, perSegment = 0;
+  for (const auto& [name, kg] : ms["added_kg_per_part"].items()) perPart += kg.get<double>();
+  for (const auto& seg : r["segment_masses"]) perSegment += seg["added_kg"].get<double>();
+  EXPECT_NEAR(perPart, added, 1e-12 * added);
+  EXPECT_NEAR(perSegment, added, 1e-12 * added);
+  EXPECT_TRUE(ms["added_kg_per_part"].contains("pelvis_tissue"));
+  std::filesystem::remove_all(o.out_dir);
+}

@@ -178,6 +178,18 @@ TYPED_TEST(CaseBodyKeys, CageSpineContactKeyReachesTheBodyOptions) {
   EXPECT_THROW(specFrom<TypeParam>({"cage_spine_contact=maybe"}), costa::InputError);
 }
 
+// The selective mass scaling key (models/body BodyOptions::mass_scaling_dt_s): off by default.
+TYPED_TEST(CaseBodyKeys, MassScalingKeyReachesTheBodyOptions) {
+  EXPECT_EQ(hybridBodyOptions(specFrom<TypeParam>({}), "standing", "").mass_scaling_dt_s, 0.0);
+  const TypeParam spec = specFrom<TypeParam>({"mass_scaling_dt_s=8e-7"});
+  EXPECT_EQ(hybridBodyOptions(spec, "standing", "").mass_scaling_dt_s, 8e-7);
+  EXPECT_EQ(hybridBodyKeysJson(spec)["mass_scaling_dt_s"], 8e-7);
+  // hybridBodyKeysFrom keeps it (costa describe --body --mass-scaling-dt with --set on top).
+  costa::models::BodyOptions bo;
+  bo.mass_scaling_dt_s = 5e-7;
+  EXPECT_EQ(hybridBodyKeysFrom(bo).mass_scaling_dt_s, 5e-7);
+}
+
 TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
   for (const std::string set : {"shoulder_fe_bones=maybe", "cavity=hollow", "organs=perhaps", "organ_heart_wall_layers=9",
                                 "organ_heart_blood=water", "organ_glue_max_gap_m=-1", "organ_lung_mesh=round",
@@ -185,7 +197,8 @@ TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
                                 "organ_vessel_blood=water", "organ_cavity_damping_ratio=-0.1",
                                 "organ_cavity_damping_ratio=10", "rib_material=bogus", "rib_failure_stress_Pa=-1",
                                 "cartilage_E_Pa=-5", "sternocostal=floppy", "hourglass=stiff",
-                                "hourglass_coefficient=-0.1", "hourglass_coefficient=2",
+                                "hourglass_coefficient=-0.1", "hourglass_coefficient=2", "mass_scaling_dt_s=-1e-6",
+                                "mass_scaling_dt_s=nan",
                                 "energy_blowup_fraction=-0.5", "energy_blowup_fraction=nan", "energy_jump_fraction=-1",
                                 "rib_profile_times_s=0.001,-1", "rib_profile_times_s=abc"}) {
     try {
