@@ -32,3 +32,14 @@ foreach(layer core analysis materials deformable deformable_io structural rigid 
               studies ballistic)
   add_subdirectory(${layer})
 endforeach()
+
+# The READMEs' relative links, gtest citations (`Suite.Name`) and repository paths resolve
+# (scripts/check_docs.py, python3 standard library only; no build target needed).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs_links_and_test_names
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_docs.py ${CMAKE_SOURCE_DIR})
+  set_tests_properties(docs_links_and_test_names PROPERTIES LABELS docs TIMEOUT 60)
+else()
+  message(WARNING "tests: no python3: the README link check (scripts/check_docs.py) is not registered")
+endif()
