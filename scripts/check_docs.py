@@ -2,11 +2,12 @@
 """Checks that what the READMEs point at exists (python3 standard library only).
 
 usage: check_docs.py [REPO_ROOT]     (default: the folder above this script)
+       check_docs.py --self-test       (plants broken links, anchors, citations, paths in a scratch tree)
 
 Reads README.md and every README.md below it (cases/, models/, couplings/, src/, ...; hidden
 folders, build*/, out/ and runs/ are skipped) and checks:
 
- (a) every relative markdown link, [text](target) and [id]: target, outside code: the target
+ (a) every relative link, [text](target), [id]: target, <a href>, <img src>, outside code: the target
      resolves from the README's folder (a file or a folder), and a #anchor names a heading of the
      target markdown file (GitHub's heading ids: lower case, punctuation dropped, spaces to '-',
      repeats suffixed -1, -2, ...) or an explicit <a name/id>;
@@ -32,7 +33,7 @@ import sys
 import unicodedata
 import urllib.parse
 
-ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))  # set by main()
 SKIP_DIRS = {"out", "runs", "node_modules", "__pycache__"}
 
 
@@ -120,6 +121,7 @@ def anchors(path):
 
 
 INLINE_LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\[\]]*\])*\]\(\s*<?([^)\s>]*)>?(?:\s+(?:\"[^\"]*\"|'[^']*'))?\s*\)")
+HTML_LINK = re.compile(r"<(?:a|img)\s[^>]*?(?:href|src)\s*=\s*\"([^\"]*)\"", re.IGNORECASE)
 REF_DEF = re.compile(r"^\s{0,3}\[[^\]]+\]:\s*<?(\S+?)>?(?:\s+.*)?$")
 SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*:|^//")
 
@@ -230,7 +232,11 @@ def check_path(where, text, tops, problems):
     return True
 
 
-def main():
+def check(root):
+    """The problems of the tree at `root` (a list of "FILE:LINE: what" lines) and the counts."""
+    global ROOT
+    ROOT = os.path.abspath(root)
+    _anchor_cache.clear()
     problems = []
     tests = defined_tests()
     tops = top_level_folders()
@@ -245,7 +251,7 @@ def main():
             prose, spans = split_code(line)
             m = REF_DEF.match(prose)
             targets = [m.group(1)] if m else []
-            targets += [t for t in INLINE_LINK.findall(prose)]
+            targets += INLINE_LINK.findall(prose) + HTML_LINK.findall(prose)
             for target in targets:
                 counts["links"] += 1
                 check_link(readme, number, target, problems)
@@ -259,6 +265,73 @@ def main():
                 if suite in tests:
                     counts["citations"] += 1
                     check_citation(where, f"{suite}.{name}{more}", tests, problems, strict=False)
+    return problems, counts
+
+
+SELF_TEST_README = """# Top
+
+## Sled case (`sled`)
+
+[ok file](sub/README.md) [ok anchor](#sled-case-sled) [ok there](sub/README.md#a-b) [ok dir](sub)
+[ok url](https://example.org/x.md) `[not a link](nowhere.md)` <img src="sub/README.md">
+[bad file](sub/none.md) [bad anchor](#nope) [bad there](sub/README.md#zz) <a href="gone.md">x</a>
+`Plain.Test` `Plain.DISABLED_Off` `Rib/0.Typed` `Ribs2To10/Param.Value/3` `Param.*` `Plain.Te…`
+`Plain.Missing` `NoSuite.Test` `Plain.Miss*` and in prose Plain.Absent, `A.Tes[t]` skipped
+`sub/README.md` `tests/t` `sub/missing.h` `summary.json` `sub/NAME.csv`
+
+```sh
+[fenced](not_checked.md) `Plain.NotChecked`
+```
+"""
+SELF_TEST_EXPECTED = [
+    "README.md:7: link 'sub/none.md': sub/none.md does not exist",
+    "README.md:7: link '#nope': no heading #nope in README.md",
+    "README.md:7: link 'sub/README.md#zz': no heading #zz in sub/README.md",
+    "README.md:7: link 'gone.md': gone.md does not exist",
+    "README.md:9: test `Plain.Missing`: no test Plain.Missing in tests/",
+    "README.md:9: test `NoSuite.Test`: no test suite NoSuite in tests/",
+    "README.md:9: test `Plain.Miss*`: no test Plain.Miss* in tests/",
+    "README.md:9: test `Plain.Absent`: no test Plain.Absent in tests/",
+    "README.md:10: path `sub/missing.h` does not exist in the repository",
+]
+
+
+def self_test():
+    """Plants good and broken links, anchors, citations and paths in a scratch tree and checks
+    that exactly the broken ones are reported."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as root:
+        os.makedirs(os.path.join(root, "sub"))
+        os.makedirs(os.path.join(root, "tests"))
+        os.makedirs(os.path.join(root, "build", "sub"))
+        with open(os.path.join(root, "README.md"), "w", encoding="utf-8") as f:
+            f.write(SELF_TEST_README)
+        with open(os.path.join(root, "sub", "README.md"), "w", encoding="utf-8") as f:
+            f.write("A b\n===\n\n[up](../README.md#top)\n")
+        with open(os.path.join(root, "build", "sub", "README.md"), "w", encoding="utf-8") as f:
+            f.write("[skipped: a build folder](nowhere.md)\n")
+        with open(os.path.join(root, "tests", "t.cpp"), "w", encoding="utf-8") as f:
+            f.write("TEST(Plain, Test) {}\nTEST(Plain,\n     DISABLED_Off) {}\nTYPED_TEST(Rib, Typed) {}\n"
+                    "TEST_P(Param, Value) {}\n// TEST(Plain, Missing) commented out\n")
+        problems, _ = check(root)
+    missing = [p for p in SELF_TEST_EXPECTED if p not in problems]
+    extra = [p for p in problems if p not in SELF_TEST_EXPECTED]
+    for p in missing:
+        print(f"self-test: not reported: {p}")
+    for p in extra:
+        print(f"self-test: reported wrongly: {p}")
+    print(f"check_docs self-test: {len(SELF_TEST_EXPECTED) - len(missing)}/{len(SELF_TEST_EXPECTED)} planted "
+          f"problems found, {len(extra)} false report(s)")
+    return 1 if missing or extra else 0
+
+
+def main(argv):
+    if argv[1:] == ["--self-test"]:
+        return self_test()
+    if len(argv) > 2 or (len(argv) == 2 and argv[1].startswith("-")):
+        print(__doc__, file=sys.stderr)
+        return 2
+    problems, counts = check(argv[1] if len(argv) > 1 else ROOT)
     for p in problems:
         print(p)
     summary = (f"check_docs: {counts['readmes']} READMEs, {counts['links']} links, {counts['citations']} test "
@@ -269,4 +342,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv))

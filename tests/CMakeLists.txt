@@ -39,7 +39,10 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME docs_links_and_test_names
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_docs.py ${CMAKE_SOURCE_DIR})
-  set_tests_properties(docs_links_and_test_names PROPERTIES LABELS docs TIMEOUT 60)
+  # The checker itself: planted broken links, anchors, citations and paths must be reported.
+  add_test(NAME docs_checker_self_test
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_docs.py --self-test)
+  set_tests_properties(docs_links_and_test_names docs_checker_self_test PROPERTIES LABELS docs TIMEOUT 60)
 else()
   message(WARNING "tests: no python3: the README link check (scripts/check_docs.py) is not registered")
 endif()
