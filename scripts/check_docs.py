@@ -33,7 +33,7 @@ import sys
 import unicodedata
 import urllib.parse
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))  # set by main()
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))  # set by check()
 SKIP_DIRS = {"out", "runs", "node_modules", "__pycache__"}
 
 
@@ -66,13 +66,45 @@ def prose_lines(text):
         yield number, line
 
 
-CODE_SPAN = re.compile(r"(`+)(.+?)\1")
+CODE_SPAN = re.compile(r"(?<!`)(`+)(?!`)(.+?)(?<!`)\1(?!`)", re.DOTALL)
 
 
-def split_code(line):
-    """(the line with code spans blanked, the code spans' contents)."""
-    spans = [m.group(2).strip() for m in CODE_SPAN.finditer(line)]
-    return CODE_SPAN.sub(lambda m: " " * len(m.group(0)), line), spans
+def paragraphs(text):
+    """Per paragraph outside fenced code (a code span does not cross a blank line; a table row is
+    a paragraph of its own): its lines
+    [(number, line with code spans blanked)] and its code spans [(number, content)], a span that
+    runs over a line break joined with a space and numbered by the line it starts on."""
+    block = []
+
+    def flush():
+        if not block:
+            return None
+        joined = "\n".join(line for _, line in block)
+        starts, at = [], 0
+        for number, line in block:
+            starts.append((at, number))
+            at += len(line) + 1
+        spans = []
+        for m in CODE_SPAN.finditer(joined):
+            number = [n for a, n in starts if a <= m.start()][-1]
+            spans.append((number, " ".join(m.group(2).split())))
+        blanked = CODE_SPAN.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), joined).split("\n")
+        return [(number, blanked[i]) for i, (number, _) in enumerate(block)], spans
+
+    previous = 0
+    for number, line in prose_lines(text):
+        table_row = line.lstrip().startswith("|")  # GFM parses each table cell on its own
+        if (not line.strip() or number != previous + 1 or table_row) and block:
+            yield flush()
+            block = []
+        if line.strip():
+            block.append((number, line))
+        if table_row:
+            yield flush()
+            block = []
+        previous = number
+    if block:
+        yield flush()
 
 
 # --- (a) links and anchors ------------------------------------------------------------------
@@ -246,25 +278,26 @@ def check(root):
         with open(readme, encoding="utf-8") as f:
             text = f.read()
         rel = os.path.relpath(readme, ROOT)
-        for number, line in prose_lines(text):
-            where = f"{rel}:{number}"
-            prose, spans = split_code(line)
-            m = REF_DEF.match(prose)
-            targets = [m.group(1)] if m else []
-            targets += INLINE_LINK.findall(prose) + HTML_LINK.findall(prose)
-            for target in targets:
-                counts["links"] += 1
-                check_link(readme, number, target, problems)
-            for span in spans:
+        for lines, spans in paragraphs(text):
+            for number, prose in lines:
+                where = f"{rel}:{number}"
+                m = REF_DEF.match(prose)
+                targets = [m.group(1)] if m else []
+                targets += INLINE_LINK.findall(prose) + HTML_LINK.findall(prose)
+                for target in targets:
+                    counts["links"] += 1
+                    check_link(readme, number, target, problems)
+                for suite, name, more in PROSE_CITATION.findall(prose):
+                    if suite in tests:
+                        counts["citations"] += 1
+                        check_citation(where, f"{suite}.{name}{more}", tests, problems, strict=False)
+            for number, span in spans:
+                where = f"{rel}:{number}"
                 if is_test_shaped(span):
                     result = check_citation(where, span, tests, problems)
                     counts["skipped" if result == "skipped" else "citations"] += 1
                 elif check_path(where, span, tops, problems):
                     counts["paths"] += 1
-            for suite, name, more in PROSE_CITATION.findall(prose):
-                if suite in tests:
-                    counts["citations"] += 1
-                    check_citation(where, f"{suite}.{name}{more}", tests, problems, strict=False)
     return problems, counts
 
 
@@ -277,7 +310,9 @@ SELF_TEST_README = """# Top
 [bad file](sub/none.md) [bad anchor](#nope) [bad there](sub/README.md#zz) <a href="gone.md">x</a>
 `Plain.Test` `Plain.DISABLED_Off` `Rib/0.Typed` `Ribs2To10/Param.Value/3` `Param.*` `Plain.Te…`
 `Plain.Missing` `NoSuite.Test` `Plain.Miss*` and in prose Plain.Absent, `A.Tes[t]` skipped
-`sub/README.md` `tests/t` `sub/missing.h` `summary.json` `sub/NAME.csv`
+`sub/README.md` `tests/t` `sub/missing.h` `summary.json` `sub/NAME.csv` and a span over a line
+break, `Plain.Test --x
+y`, `Plain.Broken`
 
 ```sh
 [fenced](not_checked.md) `Plain.NotChecked`
@@ -293,6 +328,7 @@ SELF_TEST_EXPECTED = [
     "README.md:9: test `Plain.Miss*`: no test Plain.Miss* in tests/",
     "README.md:9: test `Plain.Absent`: no test Plain.Absent in tests/",
     "README.md:10: path `sub/missing.h` does not exist in the repository",
+    "README.md:12: test `Plain.Broken`: no test Plain.Broken in tests/",
 ]
 
 
