@@ -85,13 +85,19 @@ int table(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: kindig_rib RIB [elements] [ramp_ms] [E_GPa] [solid] [out.csv] "
-                 "[failure_MPa] [material] [section_scale] [fail_plastic_%%]\n       kindig_rib table MATERIAL [failure_MPa] [E_GPa] "
-                 "[solid] [cortex_mm] [section_scale] [fail_plastic_%%] [first]\n       kindig_rib table-failure\n"
-                 "       kindig_rib fit [E_GPa]\n"
-                 "       kindig_rib fit-failure [section_scale]\n");
+  const char* usage =
+      "usage: kindig_rib RIB [elements] [ramp_ms] [E_GPa] [solid] [out.csv] "
+      "[failure_MPa] [material] [section_scale] [fail_plastic_%]\n       kindig_rib table MATERIAL [failure_MPa] [E_GPa] "
+      "[solid] [cortex_mm] [section_scale] [fail_plastic_%] [first]\n       kindig_rib table-failure\n"
+      "       kindig_rib fit [E_GPa]\n"
+      "       kindig_rib fit-failure [section_scale]\n";
+  if (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    std::printf("%s", usage);
+    return 0;
+  }
+  if (argc < 2 || argv[1][0] == '-') {
+    if (argc >= 2) std::fprintf(stderr, "kindig_rib: unknown option `%s`\n", argv[1]);
+    std::fprintf(stderr, "%s", usage);
     return 2;
   }
   try {

@@ -9,8 +9,19 @@
 #include "models/thorax/thoracic_wall.h"
 
 int main(int argc, char** argv) {
+  const char* usage = "usage: thorax_vtu OUT_DIR [coarse|standard]\n";
+  if (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    std::printf("%s", usage);
+    return 0;
+  }
+  // No options: an argument that starts with '-' is a typo, not a folder name.
+  for (int i = 1; i < argc; ++i)
+    if (argv[i][0] == '-') {
+      std::fprintf(stderr, "thorax_vtu: unknown option `%s`\n%s", argv[i], usage);
+      return 2;
+    }
   if (argc < 2) {
-    std::fprintf(stderr, "usage: thorax_vtu OUT_DIR [coarse|standard]\n");
+    std::fprintf(stderr, "%s", usage);
     return 2;
   }
   try {
