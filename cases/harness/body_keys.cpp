@@ -28,6 +28,7 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.rib_failure_stress_Pa = s.number("rib_failure_stress_Pa", k.rib_failure_stress_Pa);
   k.cartilage_E_Pa = s.number("cartilage_E_Pa", k.cartilage_E_Pa);
   k.sternocostal = s.text("sternocostal", k.sternocostal);
+  k.thoracic_wall_element = s.text("thoracic_wall_element", k.thoracic_wall_element);
   k.hourglass = s.text("hourglass", k.hourglass);
   k.hourglass_coefficient = s.number("hourglass_coefficient", k.hourglass_coefficient);
   k.cage_spine_contact = s.boolean("cage_spine_contact", k.cage_spine_contact);
@@ -81,6 +82,7 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["rib_failure_stress_Pa"] = k.rib_failure_stress_Pa;
   into["cartilage_E_Pa"] = k.cartilage_E_Pa;
   into["sternocostal"] = k.sternocostal;
+  into["thoracic_wall_element"] = k.thoracic_wall_element;
   into["hourglass"] = k.hourglass;
   into["hourglass_coefficient"] = k.hourglass_coefficient;
   into["cage_spine_contact"] = k.cage_spine_contact;
@@ -117,6 +119,7 @@ void applyHybridBodyKeys(const HybridBodyKeys& k, models::BodyOptions& bo) {
   bo.rib_failure_stress_Pa = k.rib_failure_stress_Pa;
   bo.cartilage_E_Pa = k.cartilage_E_Pa;
   bo.sternocostal = k.sternocostal;
+  bo.thoracic_wall_element = k.thoracic_wall_element;
   bo.hourglass = k.hourglass;
   bo.hourglass_coefficient = k.hourglass_coefficient;
   bo.cage_spine_contact = k.cage_spine_contact;
@@ -142,6 +145,7 @@ HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
   k.rib_failure_stress_Pa = bo.rib_failure_stress_Pa;
   k.cartilage_E_Pa = bo.cartilage_E_Pa;
   k.sternocostal = bo.sternocostal;
+  k.thoracic_wall_element = bo.thoracic_wall_element;
   k.hourglass = bo.hourglass;
   k.hourglass_coefficient = bo.hourglass_coefficient;
   k.cage_spine_contact = bo.cage_spine_contact;

@@ -146,6 +146,7 @@ void buildThoraxSegment(BodyAssembly& a, const std::string& segment) {
   to.cartilageYoungs_Pa = o.cartilage_E_Pa;  // 0: the layout's value
   to.ribFailureStress = o.rib_failure_stress_Pa;
   to.sternocostal = o.sternocostal;
+  to.wallElement = o.thoracic_wall_element;
   to.tissueDensity = o.cavity == "thesis" ? kThoracicTissueDensity : kMuscleDensity;
   to.tissueMaterial = fe::solidMaterial(o.cavity == "thesis" ? thoracicTissueCard() : muscleCard());
   // With the FE scapula (ShoulderOptions::fe_bones) the wall gets the scapular recess the blade

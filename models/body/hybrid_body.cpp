@@ -273,6 +273,8 @@ void checkBodyOptions(const BodyOptions& o, const std::string& key_prefix) {
     fail("rib_failure_stress_Pa", ">= 0 Pa (0 = no rib failure)");
   if (o.sternocostal != "compliant" && o.sternocostal != "rigid")
     fail("sternocostal", "compliant or rigid, got `" + o.sternocostal + "`");
+  if (o.thoracic_wall_element != "one_point" && o.thoracic_wall_element != "selective")
+    fail("thoracic_wall_element", "one_point or selective, got `" + o.thoracic_wall_element + "`");
   if (o.hourglass != "part" && o.hourglass != "viscous" && o.hourglass != "stiffness" &&
       o.hourglass != "shear_stiffness")
     fail("hourglass", "part, viscous, stiffness or shear_stiffness, got `" + o.hourglass + "`");

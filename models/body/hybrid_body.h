@@ -101,6 +101,11 @@ struct BodyOptions {
   /// Sternocostal joints of pairs 2–7 (models/thorax ThoraxOptions::sternocostal): "compliant"
   /// (near-pin, 1 N·m/rad ASSUMED) | "rigid" (the cartilage continuous into the sternum).
   std::string sternocostal = "compliant";
+  /// Element of the thoracic wall (models/thorax ThoraxOptions::wallElement): "one_point"
+  /// (kHex8OnePoint + hourglass control, the default) | "selective" (kHex8Selective, 2x2x2
+  /// deviatoric + mean dilatation: no hourglass modes, `hourglass` and `hourglass_coefficient`
+  /// do not act on it). The other one-point parts (tissue, shoulder, abdomen) are unchanged.
+  std::string thoracic_wall_element = "one_point";
   /// Hourglass control of every one-point-hex part of the body (fe::ElementType::kHex8OnePoint:
   /// the soft tissue, thoracic wall, abdomen, pelvis flesh, organs meshed with hex8_1pt, the
   /// shoulder muscles; fe::HourglassForm, deformable/mesh.h): "part" (each part's own control,
@@ -109,7 +114,8 @@ struct BodyOptions {
   /// tissue, 10³–10⁴ × its shear modulus, so it locks the tissue in bending) | "shear_stiffness"
   /// (Q̇ = QM 2G (Σb·b)/(3V) q, G the material's current shear modulus: the modulus of the
   /// physical stabilisations, Belytschko & Bindeman 1993 / LS-DYNA IHQ 6 for rubber). Selective
-  /// and fully integrated elements have no hourglass modes and are not touched.
+  /// and fully integrated elements have no hourglass modes and are not touched (so with
+  /// thoracic_wall_element = "selective" these keys do not act on the thoracic wall).
   std::string hourglass = "part";
   /// QM [-] of the one-point-hex parts with `hourglass`: 0 = each part's own coefficient (0.1);
   /// > 0 (at most 1) replaces it (with "part" too: the parts' own form at this QM).
@@ -260,7 +266,7 @@ struct HybridBody {
 };
 
 /// Checks the options that name a choice or a range (resolution, cavity, rib_material,
-/// cartilage_E_Pa, rib_failure_stress_Pa, sternocostal, hourglass, hourglass_coefficient, threads, organ_glue_max_gap_m, organ_contact_face_gauss_order and, through
+/// cartilage_E_Pa, rib_failure_stress_Pa, sternocostal, thoracic_wall_element, hourglass, hourglass_coefficient, threads, organ_glue_max_gap_m, organ_contact_face_gauss_order and, through
 /// models/organs checkOrganOptions, the organ_* choices). The InputError names `key_prefix` + the
 /// option's name (= the cases' --set key) and what was expected; buildHybridBody calls it, and
 /// cases/harness/body_keys.cpp with "--set ".

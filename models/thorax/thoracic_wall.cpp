@@ -169,6 +169,8 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
     throw InputError("thorax: cartilageYoungs_Pa: expected >= 0 Pa (0: the `cartilage` value)");
   if (o.sternocostal != "rigid" && o.sternocostal != "compliant")
     throw InputError("thorax: sternocostal '" + o.sternocostal + "': expected rigid or compliant");
+  if (o.wallElement != "one_point" && o.wallElement != "selective")
+    throw InputError("thorax: wallElement '" + o.wallElement + "': expected one_point or selective");
   const auto ribs = readHolcombeRibs("M");
   if (!(o.ribScale > 0.5 && o.ribScale < 2.0))
     throw InputError("thorax: ribScale " + std::to_string(o.ribScale) + ": expected 0.5 < scale < 2");
@@ -426,7 +428,8 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
   fe::Part wall;
   wall.name = "thoracic_wall";
   wall.material = matTissue;
-  wall.type = fe::ElementType::kHex8OnePoint;
+  // ThoraxOptions::wallElement: one-point + hourglass control (default) or selective-reduced.
+  wall.type = o.wallElement == "selective" ? fe::ElementType::kHex8Selective : fe::ElementType::kHex8OnePoint;
   out.parts["thoracic_wall"] = mb.addPart(wall);
   const int pWall = out.parts["thoracic_wall"];
 

@@ -178,6 +178,18 @@ TYPED_TEST(CaseBodyKeys, CageSpineContactKeyReachesTheBodyOptions) {
   EXPECT_THROW(specFrom<TypeParam>({"cage_spine_contact=maybe"}), costa::InputError);
 }
 
+// The thoracic-wall element key (models/body BodyOptions::thoracic_wall_element, models/thorax
+// ThoraxOptions::wallElement; models/thorax/README.md "Why the frontal thorax is soft", item 7).
+TYPED_TEST(CaseBodyKeys, ThoracicWallElementKeyReachesTheBodyOptions) {
+  EXPECT_EQ(hybridBodyOptions(specFrom<TypeParam>({}), "standing", "").thoracic_wall_element, "one_point");
+  const TypeParam spec = specFrom<TypeParam>({"thoracic_wall_element=selective"});
+  EXPECT_EQ(hybridBodyOptions(spec, "standing", "").thoracic_wall_element, "selective");
+  EXPECT_EQ(hybridBodyKeysJson(spec)["thoracic_wall_element"], "selective");
+  costa::models::BodyOptions bo;
+  bo.thoracic_wall_element = "selective";
+  EXPECT_EQ(hybridBodyKeysFrom(bo).thoracic_wall_element, "selective");
+}
+
 // The selective mass scaling key (models/body BodyOptions::mass_scaling_dt_s): off by default.
 TYPED_TEST(CaseBodyKeys, MassScalingKeyReachesTheBodyOptions) {
   EXPECT_EQ(hybridBodyOptions(specFrom<TypeParam>({}), "standing", "").mass_scaling_dt_s, 0.0);
@@ -196,7 +208,7 @@ TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
                                 "organ_contact_face_gauss_order=5", "organ_heart_myocardium=passive",
                                 "organ_vessel_blood=water", "organ_cavity_damping_ratio=-0.1",
                                 "organ_cavity_damping_ratio=10", "rib_material=bogus", "rib_failure_stress_Pa=-1",
-                                "cartilage_E_Pa=-5", "sternocostal=floppy", "hourglass=stiff",
+                                "cartilage_E_Pa=-5", "sternocostal=floppy", "thoracic_wall_element=hex8_sri", "hourglass=stiff",
                                 "hourglass_coefficient=-0.1", "hourglass_coefficient=2", "mass_scaling_dt_s=-1e-6",
                                 "mass_scaling_dt_s=nan",
                                 "energy_blowup_fraction=-0.5", "energy_blowup_fraction=nan", "energy_jump_fraction=-1",

@@ -24,3 +24,8 @@ costa_add_test(test_energy_positivity
 costa_add_test(test_hourglass_shear
   SOURCES test_hourglass_shear.cpp
   LIBS costa_models_tissue costa_deformable)
+# Bending of a slab one or two hex layers thick (the thoracic wall's situation, models/thorax
+# ThoraxOptions::wallElement): one-point viscous / shear-stiffness / selective against Timoshenko.
+costa_add_test(test_wall_slab_bending
+  SOURCES test_wall_slab_bending.cpp
+  LIBS costa_deformable)
