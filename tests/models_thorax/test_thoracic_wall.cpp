@@ -253,6 +253,43 @@ TEST(Thorax, RibPlasticFailureStrainAndErosionReachTheRibsOnly) {
   EXPECT_THROW(buildThorax(bad, a, o), InputError);
 }
 
+// ThoraxOptions::wallElement "selective" (models/body thoracic_wall_element): the same mesh
+// (nodes, connectivity, material) with the wall part's hexes selectively reduced; nothing else
+// changes. An unknown value is an InputError naming the option.
+TEST(Thorax, SelectiveWallElementChangesOnlyTheWallElementType) {
+  const Anatomy a = male50Anatomy();
+  ThoraxOptions o;
+  fe::MeshBuilder mb1;
+  const ThoraxMesh t1 = buildThorax(mb1, a, o);
+  const fe::Mesh m1 = mb1.build();
+  o.wallElement = "selective";
+  fe::MeshBuilder mb2;
+  const ThoraxMesh t2 = buildThorax(mb2, a, o);
+  const fe::Mesh m2 = mb2.build();
+  const int w = t1.part("thoracic_wall");
+  EXPECT_EQ(m1.parts[w].type, fe::ElementType::kHex8OnePoint);
+  EXPECT_EQ(m2.parts[t2.part("thoracic_wall")].type, fe::ElementType::kHex8Selective);
+  EXPECT_EQ(m1.X, m2.X);
+  ASSERT_EQ(m1.parts.size(), m2.parts.size());
+  for (std::size_t p = 0; p < m1.parts.size(); ++p) {
+    EXPECT_EQ(m1.parts[p].name, m2.parts[p].name);
+    EXPECT_EQ(m1.parts[p].material, m2.parts[p].material);
+    if (static_cast<int>(p) != w) {
+      EXPECT_EQ(m1.parts[p].type, m2.parts[p].type) << m1.parts[p].name;
+    }
+  }
+  ASSERT_EQ(m1.blocks.size(), m2.blocks.size());
+  for (std::size_t b = 0; b < m1.blocks.size(); ++b) EXPECT_EQ(m1.blocks[b].conn, m2.blocks[b].conn);
+  o.wallElement = "hex8_sri";
+  fe::MeshBuilder bad;
+  try {
+    buildThorax(bad, a, o);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wallElement"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Thorax, BadOptionsAreInputErrors) {
   const Anatomy a = male50Anatomy();
   fe::MeshBuilder mb;
