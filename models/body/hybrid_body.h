@@ -266,7 +266,7 @@ struct HybridBody {
 };
 
 /// Checks the options that name a choice or a range (resolution, cavity, rib_material,
-/// cartilage_E_Pa, rib_failure_stress_Pa, sternocostal, thoracic_wall_element, hourglass, hourglass_coefficient, threads, organ_glue_max_gap_m, organ_contact_face_gauss_order and, through
+/// cartilage_E_Pa, rib_failure_stress_Pa, sternocostal, thoracic_wall_element, hourglass, hourglass_coefficient, threads, mass_scaling_dt_s, organ_glue_max_gap_m, organ_contact_face_gauss_order and, through
 /// models/organs checkOrganOptions, the organ_* choices). The InputError names `key_prefix` + the
 /// option's name (= the cases' --set key) and what was expected; buildHybridBody calls it, and
 /// cases/harness/body_keys.cpp with "--set ".

@@ -117,9 +117,9 @@ struct ThoraxOptions {
   /// default) | "selective" (fe::ElementType::kHex8Selective: 2x2x2 Gauss deviatoric + mean
   /// dilatation, no hourglass modes, so no hourglass control and no hourglass energy; ~8x the
   /// material calls per element). The wall is one hex layer thick at coarse, two at standard
-  /// (ResolutionSpec::l): the selective hex resists bending through the thickness with its own
+  /// (thoracic_wall.cpp Res::l): the selective hex resists bending through the thickness with its own
   /// stiffness, but one layer of it LOCKS in bending (parasitic shear; measured in
-  /// tests/models_thorax/test_wall_element_bending.cpp and models/thorax/README.md item 7).
+  /// tests/deformable/test_wall_slab_bending.cpp and models/thorax/README.md item 7).
   std::string wallElement = "one_point";
   /// Thoracic-wall material (e.g. models/tissue's Table 3.1 rubber card); empty: the ASSUMED
   /// placeholder rubber with the thesis K and the tissueDensity above.
