@@ -4,8 +4,7 @@
 # (OrganOptions::wall); the cavity layouts "thesis" and "filled".
 add_library(costa_models_organs STATIC
   organs.cpp
-  inner_wall.cpp
-  hex_smooth.cpp)
+  inner_wall.cpp)
 # costa_models_tissue: the muscle card of OrganOptions::heart_myocardium = "muscle".
 target_link_libraries(costa_models_organs PUBLIC costa_deformable costa_core costa_models_thorax costa_models_tissue Eigen3::Eigen
   PRIVATE costa_warnings)

@@ -23,7 +23,7 @@
 //   [Str]  Streeter et al., Circ Res 24 (1969) 339–347: myocardial fibre helix angle from
 //          about +60° (endocardium) to −60° (epicardium).
 #include "models/organs/organs.h"
-#include "models/organs/hex_smooth.h"
+#include "models/thorax/hex_smooth.h"
 
 #include "models/organs/inner_wall.h"
 #include "models/thorax/thoracic_wall.h"
@@ -293,7 +293,7 @@ std::vector<LungTipLevel> lungTipLevels(const std::vector<Vector3d>& P, int nu, 
 }
 
 /// Quality smoothing of a lung's C-grid P[(k*(nv+1)+j)*(nu+1)+i] (OrganOptions::
-/// lung_smoothing_sweeps; models/organs/hex_smooth.h): every node moves in its level plane
+/// lung_smoothing_sweeps; models/thorax/hex_smooth.h): every node moves in its level plane
 /// (z kept) and stays inside its level's section as built — the polygon of the section's
 /// boundary nodes (medial i = 0, lateral i = nu, tips j = 0 and j = nv); a candidate outside
 /// it is projected onto its nearest edge (boundary nodes slide along the section), and a

@@ -131,7 +131,7 @@ struct OrganOptions {
   /// 1 mm in x per mm in z between levels, so no cell is sheared by a tip that jumps; the
   /// lung loses the tip volume that would move faster). InputError for other values.
   std::string lung_mesh = "cgrid";
-  /// Sweeps of the lungs' quality smoothing (models/organs/hex_smooth.h, session 8): each lung's
+  /// Sweeps of the lungs' quality smoothing (models/thorax/hex_smooth.h, session 8): each lung's
   /// nodes moved in their level plane to raise the worst cell's quality (mesh_quality.h's
   /// limits, target 10 % inside them); every node stays inside its level's section as built
   /// (boundary nodes slide on it or move inward: the lung only shrinks, so no node leaves the

@@ -3,7 +3,8 @@
 add_library(costa_models_thorax STATIC
   rib_geometry.cpp
   kindig_rib_test.cpp
-  thoracic_wall.cpp)
+  thoracic_wall.cpp
+  hex_smooth.cpp)  # the hex quality smoother (hex_smooth.h): the wall's and models/organs' lungs'
 target_link_libraries(costa_models_thorax PUBLIC costa_deformable costa_analysis costa_core
   costa_models_skeleton
   PRIVATE costa_warnings)

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "deformable/materials/registry.h"
+#include "models/thorax/hex_smooth.h"
 #include "models/thorax/rib_geometry.h"
 #include "src/core/error.h"
 
@@ -351,6 +352,121 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
     }
   }
 
+  // ---------------------------------------------------------------- wall node positions
+  // P(r, j, k) = ring node + (k / L) t(r, j) n(r, j): the straight offset of the inner surface
+  // along its horizontal normal, then quality smoothing of the outer nodes where that offset makes
+  // hexes outside the limits of models/body/mesh_quality.h (see the comment below).
+  const int L = rs.l;
+  auto pid = [&](int r, int j, int k) { return (r * N + j) * (L + 1) + k; };
+  std::vector<V3> P(static_cast<std::size_t>(R) * N * (L + 1));
+  for (int r = 0; r < R; ++r)
+    for (int j = 0; j < N; ++j)
+      for (int k = 0; k <= L; ++k) P[pid(r, j, k)] = ringIn[r][j] + (static_cast<double>(k) / L) * depth[r][j] * nrm[r][j];
+  // Wall mesh quality (models/thorax/README.md "Wall mesh quality at the neck"). The straight
+  // offset leaves hexes outside the limits in three places, each from the rule that builds it:
+  //  (a) the rib-angle cells of rows 1–3 at the neck: there the wall is a roof (the small,
+  //      steeply sloping rib 1 lies inside rib 2 seen from above), so the horizontal offset
+  //      direction nearly lies in the inner face and the hex is sheared flat (coarse min scaled
+  //      Jacobian 0.159);
+  //  (b) the costal margin between rows 7 and 8: row 7 runs along its cartilage up to the sternum,
+  //      row 8 along its convex front down to the xiphoid, so the cells between twist;
+  //  (c) the cells next to the scapular recess: the wall tapers from the floor (9 mm) to the full
+  //      thickness (35–50 mm) over one cell.
+  // The fix keeps every inner node where it is (the rib, cartilage and sternum nodes and the
+  // wall's inner surface: the skeleton's geometry) and the recess floor nodes (the master surface
+  // the scapula glides on), and moves only the wall's mid-layer and skin nodes of the hexes
+  // outside the limits, by the max–min quality smoother of hex_smooth.h (a node moves only
+  // while a hex of its own is below target, so the skin elsewhere is unchanged; the chest
+  // section at Anatomy::chest_level_z_m is measured after it, chestDepth / chestWidth). Why a
+  // smoother and not another offset rule: a 3-D surface normal instead of the horizontal one
+  // would move the whole skin (and the calibration of t_f, t_b, t_s, which is defined with the
+  // horizontal normal), and (b), (c) are not offset faults at all. The left half is smoothed
+  // (cells j = 0..H−1) with its midline nodes (j = 0, H) held in the plane y = 0, and mirrored
+  // to the right, so the wall stays mirror-symmetric as the ribs are.
+  if (o.smoothWall) {
+    std::vector<std::array<int, 8>> cells;
+    for (int r = 0; r + 1 < R; ++r)
+      for (int j = 0; j < H; ++j)
+        for (int k = 0; k < L; ++k)
+          cells.push_back({pid(r, j, k), pid(r, j + 1, k), pid(r + 1, j + 1, k), pid(r + 1, j, k),
+                           pid(r, j, k + 1), pid(r, j + 1, k + 1), pid(r + 1, j + 1, k + 1), pid(r + 1, j, k + 1)});
+    const std::vector<V3> P0 = P;
+    std::pair<double, int> rep0;  // least q and hexes with q < 1 of the straight offset
+    std::vector<char> fixed(P.size(), 0), floorNode(P.size(), 0);
+    for (int r = 0; r < R; ++r)
+      for (int j = 0; j < N; ++j) fixed[pid(r, j, 0)] = 1;
+    for (int side = 0; side < 2; ++side)
+      for (const auto& [r, j] : recessFloor[side]) floorNode[pid(r, j, L)] = 1;
+    HexSmoothOptions so;
+    so.keep_z = false;  // the wall's cells are not level: move in 3-D
+    auto accept = [&](int n, V3& c, const std::vector<V3>&) {
+      if (fixed[n]) return false;
+      const int j = (n / (L + 1)) % N;
+      if (j == 0 || j == H) c.y() = 0.0;  // midline nodes stay on the symmetry plane
+      if (floorNode[n]) {
+        // A recess floor node keeps its distance floorDepth_m from its inner node (it may turn
+        // about it, off the horizontal normal): the floor never rises toward the blade, which
+        // lies ≥ 3 mm outside it (12 mm behind the ribs, floor 9 mm).
+        const V3& a = P[n - L];
+        const double d = (P0[n] - a).norm();
+        if (!((c - a).norm() > 0)) return false;
+        c = a + d * (c - a).normalized();
+      }
+      return true;
+    };
+    // With several layers (standard) the skin nodes are first placed on the whole-thickness
+    // cells (inner to skin), the mid-layer nodes then put back on their straight edge, and the
+    // layered cells smoothed last: smoothing the layers from the start lets a thin layer pin a
+    // skin node (measured: 4 hexes of the standard wall at rib 1's angle stayed at scaled
+    // Jacobian 0.21 that way; none does in two stages).
+    if (L > 1) {
+      std::vector<std::array<int, 8>> whole;
+      for (int r = 0; r + 1 < R; ++r)
+        for (int j = 0; j < H; ++j)
+          whole.push_back({pid(r, j, 0), pid(r, j + 1, 0), pid(r + 1, j + 1, 0), pid(r + 1, j, 0),
+                           pid(r, j, L), pid(r, j + 1, L), pid(r + 1, j + 1, L), pid(r + 1, j, L)});
+      // A whole-thickness cell is L layers thick: its aspect-ratio limit is L times the
+      // element's (what is measured on it is the layers' shape, not its own slenderness).
+      HexSmoothOptions so1 = so;
+      so1.limits.max_aspect_ratio *= L;
+      smoothHexes(P, whole, accept, so1);
+      for (int r = 0; r < R; ++r)
+        for (int j = 0; j <= H; ++j)
+          for (int k = 1; k < L; ++k)
+            P[pid(r, j, k)] = P[pid(r, j, 0)] + (static_cast<double>(k) / L) * (P[pid(r, j, L)] - P[pid(r, j, 0)]);
+    }
+    const HexSmoothReport rep = smoothHexes(P, cells, accept, so);
+    if (L > 1) {  // the straight offset's quality, for the report
+      double qmin = 1e300;
+      int below = 0;
+      for (const auto& c : cells) {
+        std::array<V3, 8> x;
+        for (int i = 0; i < 8; ++i) x[i] = P0[c[i]];
+        const double q = hexQualityScore(x, so.limits);
+        qmin = std::min(qmin, q);
+        below += q < 1 ? 1 : 0;
+      }
+      rep0 = {qmin, below};
+    }
+    for (int r = 0; r < R; ++r)
+      for (int j = H + 1; j < N; ++j)
+        for (int k = 0; k <= L; ++k) {
+          V3 q = P[pid(r, N - j, k)];
+          q.y() = -q.y();
+          P[pid(r, j, k)] = q;
+        }
+    if (L == 1) rep0 = {rep.min_q_before, rep.below_before};
+    out.wallQualityBefore = rep0.first;
+    out.wallQualityAfter = rep.min_q_after;
+    out.wallHexesBelowBefore = 2 * rep0.second;
+    out.wallHexesBelowAfter = 2 * rep.below_after;
+    for (std::size_t n = 0; n < P.size(); ++n) {
+      const double d = (P[n] - P0[n]).norm();
+      if (d > 1e-9) ++out.wallNodesMoved;  // (the mid-layer nodes put back on their edge move by round-off)
+      if (n % (L + 1) == static_cast<std::size_t>(L)) out.wallSkinMaxMove_m = std::max(out.wallSkinMaxMove_m, d);
+    }
+  }
+
   // ---------------------------------------------------------------- materials and parts
   const fe::SolidMaterial bone = ribBoneMaterial(o.ribMaterial, o.ribDensity, o.ribYoungs, o.ribFailureStress);
   const int matBone = mb.addMaterial("thorax_bone", bone);
@@ -434,13 +550,12 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
   const int pWall = out.parts["thoracic_wall"];
 
   // ---------------------------------------------------------------- nodes
-  const int L = rs.l;
   std::vector<int> node(static_cast<std::size_t>(R) * N * (L + 1));
   auto nid = [&](int r, int j, int k) -> int& { return node[(static_cast<std::size_t>(r) * N + j) * (L + 1) + k]; };
   for (int r = 0; r < R; ++r)
     for (int j = 0; j < N; ++j)
       for (int k = 0; k <= L; ++k) {
-        const V3 p = ringIn[r][j] + (static_cast<double>(k) / L) * depth[r][j] * nrm[r][j];
+        const V3& p = P[pid(r, j, k)];
         nid(r, j, k) = mb.addNode(p.x(), p.y(), p.z());
       }
   auto mirrorJ = [&](int j, int side) { return side == 0 ? j : (N - j) % N; };
@@ -587,9 +702,8 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
     V3 x[8];
     for (int c = 0; c < 4; ++c) {
       const int rr = q[order[c]][0], jj = q[order[c]][1];
-      const double t = depth[rr][jj];
-      x[c] = ringIn[rr][jj] + (static_cast<double>(k) / L) * t * nrm[rr][jj];
-      x[c + 4] = ringIn[rr][jj] + (static_cast<double>(k + 1) / L) * t * nrm[rr][jj];
+      x[c] = P[pid(rr, jj, k)];
+      x[c + 4] = P[pid(rr, jj, k + 1)];
     }
     return hexVolume(x);
   };
@@ -661,7 +775,7 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
   std::vector<std::array<int, 4>> qout;
   for (int r = 0; r < R; ++r)
     for (int j = 0; j < N; ++j) {
-      const V3 p = ringIn[r][j] + depth[r][j] * nrm[r][j];
+      const V3& p = P[pid(r, j, L)];
       for (int d = 0; d < 3; ++d) Xout.push_back(p[d]);
     }
   const auto eo = sectionExtent(Xout, qin, z0);

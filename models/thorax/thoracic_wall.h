@@ -139,6 +139,12 @@ struct ThoraxOptions {
     double margin_m = 0.005;                      ///< outward reach beyond the skin [m]
   };
   std::optional<ScapularRecess> scapularRecess;
+  /// Quality smoothing of the wall's mid-layer and skin nodes where the straight offset makes
+  /// hexes outside the limits of models/body/mesh_quality.h (thoracic_wall.cpp, "wall node
+  /// positions"; models/thorax/README.md "Wall mesh quality at the neck"). false: the straight
+  /// offset of before (coarse 12 of 252 hexes outside, standard 86 of 1 872, with the body's
+  /// recess) — for comparison and for tests of the offset rule.
+  bool smoothWall = true;
 };
 
 /// The thoracic-wall material of these options: tissueMaterial, or the ASSUMED placeholder
@@ -188,6 +194,13 @@ struct ThoraxMesh {
   /// Skin section at Anatomy::chest_level_z_m, from the built outer nodes (the recess included).
   double chestDepth = 0, chestWidth = 0;
   double tissueMass = 0;                  ///< [kg] (from the wall volume and density)
+  /// Wall mesh quality smoothing (thoracic_wall.cpp, hex_smooth.h): the least normalised hex
+  /// quality q (≥ 1: within the limits of models/body/mesh_quality.h) of the straight offset and
+  /// after smoothing, the hexes with q < 1 before and after, the nodes moved and the largest
+  /// move of a skin node [m].
+  double wallQualityBefore = 1, wallQualityAfter = 1;
+  int wallHexesBelowBefore = 0, wallHexesBelowAfter = 0, wallNodesMoved = 0;
+  double wallSkinMaxMove_m = 0;
   int hexCount = 0, beamCount = 0;
 };
 

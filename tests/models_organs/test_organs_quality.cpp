@@ -12,7 +12,7 @@
 
 #include "deformable/mesh.h"
 #include "models/body/mesh_quality.h"
-#include "models/organs/hex_smooth.h"
+#include "models/thorax/hex_smooth.h"
 #include "models/organs/organs.h"
 #include "models/skeleton/anatomy.h"
 #include "models/thorax/thoracic_wall.h"
@@ -138,7 +138,7 @@ TEST(OrgansQualityLimits, EveryOrganPartInEveryLayout) {
 }
 
 
-// The smoother (models/organs/hex_smooth.h) on a 2 × 2 × 1 block of 10 mm cubes whose middle
+// The smoother (models/thorax/hex_smooth.h) on a 2 × 2 × 1 block of 10 mm cubes whose middle
 // column of nodes (x = y = 10 mm) is pushed 8 mm toward a corner: three of the four cells
 // are then outside the limits (q < 1: sharp or flat corners, short edges). Free to move in its plane, the column
 // goes back to where every cell is within the limits; with moves refused nothing moves; the

@@ -144,6 +144,10 @@ TEST_P(ThoraxResolution, MeetsChestDepthAndWidthWithValidHexes) {
               GetParam().c_str(), t.hexCount, t.beamCount, b.mesh.nodeCount(), b.mesh.totalMass(),
               t.tissueMass, 1e3 * depth, 1e3 * width, 1e3 * t.thicknessFront,
               1e3 * t.thicknessBack, 1e3 * t.thicknessSide, jmin);
+  std::printf("thorax %s wall smoothing: least q %.3f -> %.3f, hexes with q < 1 %d -> %d, %d nodes moved, "
+              "largest skin move %.1f mm\n",
+              GetParam().c_str(), t.wallQualityBefore, t.wallQualityAfter, t.wallHexesBelowBefore,
+              t.wallHexesBelowAfter, t.wallNodesMoved, 1e3 * t.wallSkinMaxMove_m);
 }
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, ThoraxResolution, testing::Values("coarse", "standard"));

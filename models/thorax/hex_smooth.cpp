@@ -1,5 +1,5 @@
-// costa/models/organs/hex_smooth.cpp — see hex_smooth.h.
-#include "models/organs/hex_smooth.h"
+// costa/models/thorax/hex_smooth.cpp — see hex_smooth.h.
+#include "models/thorax/hex_smooth.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

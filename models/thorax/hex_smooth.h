@@ -1,4 +1,4 @@
-// costa/models/organs/hex_smooth.h — an optimisation-based smoother for hex meshes: nodes moved
+// costa/models/thorax/hex_smooth.h — an optimisation-based smoother for hex meshes: nodes moved
 // one at a time to raise the worst quality of the hexes around them (a local max–min pattern
 // search), each move checked by a caller's predicate (what keeps a node inside its organ).
 //
