@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "deformable/solver.h"
+#include "models/thorax/hex_smooth.h"
 #include "models/thorax/rib_geometry.h"
 #include "models/thorax/thoracic_wall.h"
 #include "src/core/error.h"
@@ -538,6 +539,9 @@ TEST(ThoraxScapularRecess, FloorAtItsDepthDimensionsKeptHexesValid) {
     fe::MeshBuilder mb0, mb1;
     ThoraxOptions o;
     o.resolution = res;
+    // The recess rule on the straight offset (the wall's quality smoothing, which may turn the
+    // floor nodes, is WallSmoothing below).
+    o.smoothWall = false;
     const ThoraxMesh t0 = buildThorax(mb0, a, o);
     const fe::Mesh m0 = mb0.build();
     o.scapularRecess = testRecess(m0, t0, a);
@@ -604,6 +608,90 @@ TEST(ThoraxScapularRecess, FloorAtItsDepthDimensionsKeptHexesValid) {
   bad.scapularRecess->floorDepth_m = 0.009;
   bad.scapularRecess->points_m.clear();
   EXPECT_THROW(buildThorax(mb, a, bad), InputError);
+}
+
+// The wall's quality smoothing (ThoraxOptions::smoothWall, thoracic_wall.cpp): against the
+// straight offset (smoothWall = false) of the same options, with and without the scapular recess,
+// at both resolutions: the straight offset has hexes outside the limits of
+// models/body/mesh_quality.h (normalised quality q < 1, hex_smooth.h; the diagnosis of
+// models/thorax/README.md "Wall mesh quality at the neck"), the smoothed wall none; every inner
+// node (rib, cartilage, sternum, inner surface) is where it was; every recess floor node is
+// still floorDepth_m from its inner node; the wall is mirror-symmetric; the chest section (the
+// calibration target) moves < 1 mm.
+TEST(ThoraxWallSmoothing, BringsEveryWallHexWithinTheLimitsKeepingTheCage) {
+  const Anatomy a = male50Anatomy();
+  for (const std::string res : {"coarse", "standard"})
+    for (const bool recess : {false, true}) {
+      SCOPED_TRACE(res + (recess ? " with recess" : ""));
+      ThoraxOptions o;
+      o.resolution = res;
+      if (recess) {
+        fe::MeshBuilder mbr;
+        const ThoraxMesh tr = buildThorax(mbr, a, o);
+        o.scapularRecess = testRecess(mbr.build(), tr, a);
+      }
+      fe::MeshBuilder mb0, mb1;
+      o.smoothWall = false;
+      const ThoraxMesh t0 = buildThorax(mb0, a, o);
+      o.smoothWall = true;
+      const ThoraxMesh t1 = buildThorax(mb1, a, o);
+      const fe::Mesh m0 = mb0.build(), m1 = mb1.build();
+      ASSERT_EQ(m0.nodeCount(), m1.nodeCount());
+      auto wallQ = [](const fe::Mesh& m, const ThoraxMesh& t, int& below) {
+        double qmin = 1e300;
+        below = 0;
+        for (const auto& b : m.blocks) {
+          if (b.part != t.part("thoracic_wall")) continue;
+          for (int e = 0; e < b.size(); ++e) {
+            std::array<Eigen::Vector3d, 8> x;
+            for (int i = 0; i < 8; ++i) x[i] = Eigen::Vector3d(&m.X[3 * b.conn[8 * e + i]]);
+            const double q = hexQualityScore(x);
+            qmin = std::min(qmin, q);
+            below += q < 1 ? 1 : 0;
+          }
+        }
+        return qmin;
+      };
+      int below0 = 0, below1 = 0;
+      const double q0 = wallQ(m0, t0, below0), q1 = wallQ(m1, t1, below1);
+      EXPECT_GT(below0, 0);  // the diagnosis: the straight offset is outside the limits somewhere
+      EXPECT_LT(q0, 1.0);
+      EXPECT_EQ(below1, 0);
+      EXPECT_GE(q1, 1.0);
+      EXPECT_EQ(t1.wallHexesBelowBefore, below0);
+      EXPECT_EQ(t1.wallHexesBelowAfter, 0);
+      EXPECT_NEAR(t1.wallQualityBefore, q0, 1e-12);
+      // Inner nodes did not move (bitwise).
+      for (int n : t1.innerNodes)
+        for (int d = 0; d < 3; ++d) ASSERT_EQ(m0.X[3 * n + d], m1.X[3 * n + d]) << n;
+      for (int n : t1.sternumNodes)
+        for (int d = 0; d < 3; ++d) ASSERT_EQ(m0.X[3 * n + d], m1.X[3 * n + d]) << n;
+      // Floor nodes at floorDepth_m from their inner node.
+      std::map<int, int> innerOf;
+      for (std::size_t k = 0; k < t1.skinNodes.size(); ++k) innerOf[t1.skinNodes[k]] = t1.innerNodes[k];
+      for (int side = 0; side < 2; ++side)
+        for (int n : t1.recessFloorNodes[side]) {
+          const Eigen::Vector3d p(&m1.X[3 * n]), q(&m1.X[3 * innerOf.at(n)]);
+          EXPECT_NEAR((p - q).norm(), o.scapularRecess->floorDepth_m, 1e-9);
+        }
+      // Mirror symmetry: skin ring r runs j = 0..N−1 from the posterior midline, node (r, j)
+      // mirrors (r, N − j).
+      const int N = static_cast<int>(t1.chestBandRib4.size());
+      for (std::size_t k = 0; k < t1.skinNodes.size(); ++k) {
+        const int r = static_cast<int>(k) / N, j = static_cast<int>(k) % N;
+        const int n = t1.skinNodes[k], mirror = t1.skinNodes[static_cast<std::size_t>(r * N + (N - j) % N)];
+        EXPECT_NEAR(m1.X[3 * n], m1.X[3 * mirror], 1e-12);
+        EXPECT_NEAR(m1.X[3 * n + 1], -m1.X[3 * mirror + 1], 1e-12);
+        EXPECT_NEAR(m1.X[3 * n + 2], m1.X[3 * mirror + 2], 1e-12);
+      }
+      EXPECT_NEAR(t1.chestDepth, t0.chestDepth, 1e-3);
+      EXPECT_NEAR(t1.chestWidth, t0.chestWidth, 1e-3);
+      std::printf("wall smoothing (%s%s): q %.3f -> %.3f, %d -> %d hexes below, %d nodes moved, largest skin "
+                  "move %.1f mm, wall %.3f -> %.3f kg, chest depth %.1f -> %.1f mm, width %.1f -> %.1f mm\n",
+                  res.c_str(), recess ? ", recess" : "", q0, q1, below0, below1, t1.wallNodesMoved,
+                  1e3 * t1.wallSkinMaxMove_m, t0.tissueMass, t1.tissueMass, 1e3 * t0.chestDepth,
+                  1e3 * t1.chestDepth, 1e3 * t0.chestWidth, 1e3 * t1.chestWidth);
+    }
 }
 
 }  // namespace
