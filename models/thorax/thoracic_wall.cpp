@@ -399,9 +399,24 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
       for (const auto& [r, j] : recessFloor[side]) floorNode[pid(r, j, L)] = 1;
     HexSmoothOptions so;
     so.keep_z = false;  // the wall's cells are not level: move in 3-D
+    // Skin tangent planes of the straight offset: n_s = t_j × t_r at each skin node, t_j and t_r
+    // the central differences along the ring and between rows (one-sided at the top and
+    // bottom rows). A skin node slides in its plane (below), so the skin surface the impactors,
+    // belts and chest bands meet stays where the calibrated offset put it (to second order in
+    // the move: the skin's curvature over ≤ 1 cell).
+    std::vector<V3> skinNormal(P.size(), V3::Zero());
+    for (int r = 0; r < R; ++r)
+      for (int j = 0; j < N; ++j) {
+        const V3 tj = P0[pid(r, (j + 1) % N, L)] - P0[pid(r, (j + N - 1) % N, L)];
+        const V3 tr = P0[pid(std::min(r + 1, R - 1), j, L)] - P0[pid(std::max(r - 1, 0), j, L)];
+        const V3 ns = tj.cross(tr);
+        if (!(ns.norm() > 0)) throw InputError("thorax: degenerate skin grid at ring " + std::to_string(r));
+        skinNormal[pid(r, j, L)] = ns.normalized();
+      }
     auto accept = [&](int n, V3& c, const std::vector<V3>&) {
       if (fixed[n]) return false;
       const int j = (n / (L + 1)) % N;
+      if (n % (L + 1) == L && !floorNode[n]) c -= (c - P0[n]).dot(skinNormal[n]) * skinNormal[n];
       if (j == 0 || j == H) c.y() = 0.0;  // midline nodes stay on the symmetry plane
       if (floorNode[n]) {
         // A recess floor node keeps its distance floorDepth_m from its inner node (it may turn
