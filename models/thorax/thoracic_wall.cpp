@@ -373,11 +373,12 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
   //  (c) the cells next to the scapular recess: the wall tapers from the floor (9 mm) to the full
   //      thickness (35–50 mm) over one cell.
   // The fix keeps every inner node where it is (the rib, cartilage and sternum nodes and the
-  // wall's inner surface: the skeleton's geometry) and the recess floor nodes (the master surface
-  // the scapula glides on), and moves only the wall's mid-layer and skin nodes of the hexes
-  // outside the limits, by the max–min quality smoother of hex_smooth.h (a node moves only
-  // while a hex of its own is below target, so the skin elsewhere is unchanged; the chest
-  // section at Anatomy::chest_level_z_m is measured after it, chestDepth / chestWidth). Why a
+  // wall's inner surface: the skeleton's geometry) and moves only the wall's mid-layer and skin
+  // nodes of the hexes outside the limits, by the max–min quality smoother of hex_smooth.h (a
+  // node moves only while a hex of its own is below target, so the wall elsewhere is unchanged):
+  // a skin node only within the skin's tangent plane, a recess floor node (the master surface
+  // the scapula glides on) only at its distance floorDepth_m from its inner node. The chest
+  // section at Anatomy::chest_level_z_m is measured after it (chestDepth / chestWidth). Why a
   // smoother and not another offset rule: a 3-D surface normal instead of the horizontal one
   // would move the whole skin (and the calibration of t_f, t_b, t_s, which is defined with the
   // horizontal normal), and (b), (c) are not offset faults at all. The left half is smoothed

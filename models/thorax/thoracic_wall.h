@@ -45,7 +45,10 @@
 // horizontal outward normal by t(n) = t_f max(n_x,0)² + t_b max(−n_x,0)² + t_s n_y², with the
 // front, back and side thicknesses t_f, t_b, t_s CALIBRATED (solved, not measured) so that the
 // skin section at Anatomy::chest_level_z_m has the chest depth and width of the Anatomy
-// (237 mm, 327 mm). Material: simplified rubber (MAT_181) with K = 2480 MPa and ρ = 2400 kg/m³
+// (237 mm, 327 mm). Where that straight offset makes hexes outside the mesh-quality limits
+// (rib 1's roof at the neck, the costal margin, the scapular recess's taper), their mid-layer and
+// skin nodes are moved by the quality smoother (hex_smooth.h; skin nodes in the skin's tangent
+// plane, inner nodes never; ThoraxOptions::smoothWall). Material: simplified rubber (MAT_181) with K = 2480 MPa and ρ = 2400 kg/m³
 // (thesis Tables 3.1–3.2, thoracic layout); the stress–strain table is the caller's
 // (ThoraxOptions::tissueMaterial, e.g. the tissue owner's Table 3.1 card) or an ASSUMED
 // placeholder (thoracic_wall.cpp) when none is given.
