@@ -146,6 +146,9 @@ struct InterfaceResult {
   double work_J = 0;               ///< energy taken by the contact so far, −W_c [J]
   long depth_jumps = 0;            ///< depth jumps so far (surface contacts, DEPTH GROWTH LIMIT)
   double depth_jump_J = 0;         ///< Σ over steps of the step's largest jump energy ½k(e² − e_max²) [J]
+  /// Candidate projections that did not converge so far, all passes (surface contacts; dropped by
+  /// the segment choice: surface_contact.h PROJECTION). A diagnostic.
+  long unconverged_projections = 0;
 };
 
 struct CoupledEnergy {

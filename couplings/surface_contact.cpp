@@ -64,6 +64,7 @@ SegmentProjection projectOnSegment(const std::array<Vec3, 4>& x, const Vec3& p) 
   const Vec3 xse = 0.25 * (x[0] - x[1] + x[2] - x[3]);  // x_ξη (constant on a bilinear patch)
   double xi = 0, eta = 0;
   bool converged = false;
+  int steps = 0;
   auto pointAt = [&](double a, double b) {
     Vec3 pt = Vec3::Zero();
     for (int k = 0; k < 4; ++k) pt += 0.25 * (1 + a * kXi[k]) * (1 + b * kEta[k]) * x[k];
@@ -124,6 +125,7 @@ SegmentProjection projectOnSegment(const std::array<Vec3, 4>& x, const Vec3& p) 
           xi = a;
           eta = b;
           accepted = true;
+          ++steps;
           break;
         }
       }
@@ -132,6 +134,7 @@ SegmentProjection projectOnSegment(const std::array<Vec3, 4>& x, const Vec3& p) 
   }
   SegmentProjection r = evaluateSegment(x, xi, eta);
   r.converged = converged;
+  r.iterations = steps;
   return r;
 }
 
@@ -321,6 +324,29 @@ bool outsideThroughBoundaryFace(const std::vector<double>& x, const SegmentSolid
   return false;
 }
 
+MasterGeometry masterGeometry(const fe::Mesh& mesh, const std::vector<SurfaceSegment>& segs) {
+  // Depth limit per segment (header, PROJECTION): half the least of its shortest edge and its
+  // element's thickness behind it; the mean edge over all segments' 4 edges is the default margin.
+  MasterGeometry g;
+  double sum = 0;
+  g.minEdge.resize(segs.size());
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    double mn = 1e300;
+    for (int j = 0; j < 4; ++j) {
+      const double l = (at(mesh.X, segs[k].nodes[j]) - at(mesh.X, segs[k].nodes[(j + 1) % 4])).norm();
+      sum += l;
+      mn = std::min(mn, l);
+    }
+    const double h = segmentThickness(mesh, segs[k]);
+    g.minEdge[k] = h > 0 ? std::min(mn, h) : mn;
+  }
+  g.meanEdge_m = sum / (4.0 * segs.size());
+  g.halfT.resize(segs.size());
+  for (std::size_t k = 0; k < segs.size(); ++k) g.halfT[k] = segmentHalfThickness(mesh, segs[k]);
+  g.solids = segmentSolids(mesh, segs);
+  return g;
+}
+
 namespace {
 
 /// The master segment a slave point takes this step (segment −1: none).
@@ -333,13 +359,13 @@ struct SegmentChoice {
 
 /// Chooses among the candidates cand[first, last) of a slave point p (NodeToSegmentPass and
 /// FaceToSegmentPass alike): of the live in-face segments within the depth limit (δ ≤ half of
-/// segMinEdge) the nearest (least |δ|: a node just outside the top face of an edge is not
+/// g.minEdge) the nearest (least |δ|: a node just outside the top face of an edge is not
 /// "inside" the side face below that edge); when none of them penetrates, the deepest rounded
-/// shell edge (SHELL MASTERS). Updates the point's kept side.
+/// shell edge (SHELL MASTERS). Updates the point's kept side; adds the candidates whose projection
+/// did not converge (dropped) to *unconverged.
 SegmentChoice chooseSegment(const fe::State& s, const std::vector<SurfaceSegment>& segs, const std::vector<int>& cand,
-                            int first, int last, const std::vector<double>& halfT,
-                            const std::vector<double>& segMinEdge, const std::vector<SegmentSolid>& solids,
-                            bool checkInside, const Vec3& p, double* side) {
+                            int first, int last, const MasterGeometry& g, bool checkInside, const Vec3& p,
+                            double* side, long* unconverged) {
   SegmentChoice best, edgeBest;
   for (int q = first; q < last; ++q) {
     const int seg = cand[q];
@@ -349,9 +375,12 @@ SegmentChoice chooseSegment(const fe::State& s, const std::vector<SurfaceSegment
                                 at(s.x, sg.nodes[3])};
     const SegmentProjection pr = projectOnSegment(x, p);
     // An unconverged projection (header, PROJECTION) is no closest point: the candidate does not
-    // count (its depth would be that of an arbitrary point of the face).
-    if (!pr.converged) continue;
-    const double h = halfT[seg];
+    // count (its depth would be that of an arbitrary point of the face); counted (couplings/README.md).
+    if (!pr.converged) {
+      ++*unconverged;
+      continue;
+    }
+    const double h = g.halfT[seg];
     const bool inFace = std::fabs(pr.xi) <= 1 + 1e-6 && std::fabs(pr.eta) <= 1 + 1e-6;
     if (!inFace && !(h > 0)) continue;
     Vec3 nc = Vec3::Zero();
@@ -362,15 +391,15 @@ SegmentChoice chooseSegment(const fe::State& s, const std::vector<SurfaceSegment
       continue;
     }
     const double depth = penetration(p, pr, h, side, &nc);
-    if (depth > 0.5 * segMinEdge[seg]) continue;
+    if (depth > 0.5 * g.minEdge[seg]) continue;
     if (!(best.seg < 0 || std::fabs(depth) < std::fabs(best.depth))) continue;
     // Behind a hex face but outside its element through another boundary face of it (header,
     // OUTSIDE THE ELEMENT): not in the part; the candidate does not count.
-    if (checkInside && depth > 0 && outsideThroughBoundaryFace(s.x, solids[static_cast<std::size_t>(seg)], p)) continue;
+    if (checkInside && depth > 0 && outsideThroughBoundaryFace(s.x, g.solids[static_cast<std::size_t>(seg)], p)) continue;
     best = {seg, depth, pr, nc};
   }
   if (edgeBest.seg >= 0 && !(best.seg >= 0 && best.depth > 0)) best = edgeBest;
-  keepSide(side, best.seg >= 0 && halfT[best.seg] > 0, best.normal);
+  keepSide(side, best.seg >= 0 && g.halfT[best.seg] > 0, best.normal);
   return best;
 }
 
@@ -497,25 +526,9 @@ NodeToSegmentPass::NodeToSegmentPass(const fe::Mesh& mesh, std::vector<int> slav
     : mesh_(mesh), slaves_(std::move(slave_nodes)), segs_(std::move(segments)), spec_(spec) {
   if (segs_.empty())
     throw InputError("surface contact '" + spec.name + "': the master part has no hex faces or shells");
-  // Default margin: the mean segment edge. Depth limit per segment (header, "thickness limit"):
-  // half the least of its shortest edge and its element's thickness behind it (reference
-  // configuration).
-  double sum = 0;
-  segMinEdge_.resize(segs_.size());
-  for (std::size_t k = 0; k < segs_.size(); ++k) {
-    double mn = 1e300;
-    for (int j = 0; j < 4; ++j) {
-      const double l = (at(mesh_.X, segs_[k].nodes[j]) - at(mesh_.X, segs_[k].nodes[(j + 1) % 4])).norm();
-      sum += l;
-      mn = std::min(mn, l);
-    }
-    const double h = segmentThickness(mesh_, segs_[k]);
-    segMinEdge_[k] = h > 0 ? std::min(mn, h) : mn;
-  }
-  schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
-  halfT_.resize(segs_.size());
-  for (std::size_t k = 0; k < segs_.size(); ++k) halfT_[k] = segmentHalfThickness(mesh_, segs_[k]);
-  solids_ = segmentSolids(mesh_, segs_);
+  // Default margin: the mean segment edge; depth limits, half thicknesses, elements behind.
+  master_ = masterGeometry(mesh_, segs_);
+  schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : master_.meanEdge_m;
   candStart_.assign(slaves_.size() + 1, 0);
   passNodes_ = slaves_;
   for (const SurfaceSegment& sg : segs_)
@@ -561,8 +574,8 @@ Vec3 NodeToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
     if (!live[node]) continue;
     const Vec3 p = at(s.x, node);
     const SegmentChoice c =
-        chooseSegment(s, segs_, cand_, candStart_[k], candStart_[k + 1], halfT_, segMinEdge_, solids_,
-                      spec_.reject_outside_element, p, &side_[3 * k]);
+        chooseSegment(s, segs_, cand_, candStart_[k], candStart_[k + 1], master_, spec_.reject_outside_element, p,
+                      &side_[3 * k], &unconvergedCount_);
     const int best = c.seg;
     const SegmentProjection& bestProj = c.proj;
     const double ms = mesh_.mass[node];
@@ -702,23 +715,9 @@ FaceToSegmentPass::FaceToSegmentPass(const fe::Mesh& mesh, std::vector<SurfaceSe
   n_ = spec.face_gauss_order;
   nn_ = n_ * n_;
   gaussRule(n_, gx_, gw_);
-  // Margin and depth limit per master segment: as NodeToSegmentPass.
-  double sum = 0;
-  segMinEdge_.resize(segs_.size());
-  for (std::size_t k = 0; k < segs_.size(); ++k) {
-    double mn = 1e300;
-    for (int j = 0; j < 4; ++j) {
-      const double l = (at(mesh_.X, segs_[k].nodes[j]) - at(mesh_.X, segs_[k].nodes[(j + 1) % 4])).norm();
-      sum += l;
-      mn = std::min(mn, l);
-    }
-    const double h = segmentThickness(mesh_, segs_[k]);
-    segMinEdge_[k] = h > 0 ? std::min(mn, h) : mn;
-  }
-  schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : sum / (4.0 * segs_.size());
-  halfT_.resize(segs_.size());
-  for (std::size_t k = 0; k < segs_.size(); ++k) halfT_[k] = segmentHalfThickness(mesh_, segs_[k]);
-  solids_ = segmentSolids(mesh_, segs_);
+  // Margin and master geometry: as NodeToSegmentPass.
+  master_ = masterGeometry(mesh_, segs_);
+  schedule_.margin_m = spec.search_margin_m > 0 ? spec.search_margin_m : master_.meanEdge_m;
   faceRho_ = arealDensity(mesh_, faces_, n_, gx_, gw_);
   segRho_ = arealDensity(mesh_, segs_, n_, gx_, gw_);
   faceMassRho_ = faceDensity(mesh_, faces_, n_, gx_, gw_);
@@ -812,9 +811,9 @@ Vec3 FaceToSegmentPass::apply(fe::State& s, const std::vector<std::uint8_t>& liv
       xp += Ns[a] * at(s.x, face.nodes[a]);
       vs += Ns[a] * at(s.v, face.nodes[a]);
     }
-    const SegmentChoice c = chooseSegment(s, segs_, cand_, candStart_[p], candStart_[p + 1], halfT_, segMinEdge_,
-                                          solids_, spec_.reject_outside_element, xp,
-                                          &side_[3 * static_cast<std::size_t>(p)]);
+    const SegmentChoice c = chooseSegment(s, segs_, cand_, candStart_[p], candStart_[p + 1], master_,
+                                          spec_.reject_outside_element, xp, &side_[3 * static_cast<std::size_t>(p)],
+                                          &unconvergedCount_);
     const int best = c.seg;
     const SegmentProjection& bestProj = c.proj;
     const double ms = pointMass_[p];  // 0: a massless slave node under the point

@@ -20,7 +20,8 @@
 // vanishes (projectOnSegment). Until 2026-12-14 it was 8 plain clamped Newton steps with no
 // check: on a twisted face (thoracic wall hex 22's end face, a node 34 mm from it) they wandered
 // and gave depths 18.8 … −3.8 mm on consecutive steps of a node at rest. A candidate whose
-// projection did not converge does not count (chooseSegment). Outward normal
+// projection did not converge does not count (chooseSegment); such candidates are counted per pass
+// (unconvergedProjectionCount; summary.json contact_events.unconverged_projections). Outward normal
 // n = x_ξ × x_η / |·|; gap g = (p − x)·n. The node penetrates when g < 0, the projection lies in
 // the face (|ξ|, |η| ≤ 1 + 1e-6) and −g < the segment's depth limit: half the least of its
 // shortest edge and its element's thickness behind it (segmentThickness; a node that far
@@ -240,10 +241,12 @@ double segmentThickness(const fe::Mesh& mesh, const SurfaceSegment& seg);
 /// Closest point of a bilinear segment x(ξ,η) = Σ N_a(ξ,η) x_a to a point (the projection above):
 /// ξ, η clamped to [−1 − 1e-3, 1 + 1e-3], the point x(ξ,η), the unit normal n = x_ξ × x_η/|·|,
 /// the unit tangent t₁ = x_ξ/|x_ξ| and N_a(ξ,η); converged: the projected gradient of
-/// ½|x − p|² vanished within 30 projected-Newton iterations (always true from evaluateSegment).
+/// ½|x − p|² vanished within 30 projected-Newton iterations (always true from evaluateSegment);
+/// iterations: the projected-Newton steps taken (0 from evaluateSegment; a diagnostic).
 struct SegmentProjection {
   double xi = 0, eta = 0;
   bool converged = true;
+  int iterations = 0;
   Vec3 point = Vec3::Zero(), normal = Vec3::Zero(), tangent = Vec3::Zero();
   std::array<double, 4> N{};
 };
@@ -281,6 +284,18 @@ struct SegmentSolid {
 };
 /// SegmentSolid of every segment (by its block/element and the segment list's faces).
 std::vector<SegmentSolid> segmentSolids(const fe::Mesh& mesh, const std::vector<SurfaceSegment>& segs);
+/// What a pass needs of its master segments besides their nodes, built once at construction
+/// (masterGeometry; both passes): the depth limit, the shell half thickness, the element behind
+/// each segment, and the default search margin. Reference configuration X.
+struct MasterGeometry {
+  /// Depth limit × 2 per segment [m]: min(shortest edge, segmentThickness) (header, PROJECTION).
+  std::vector<double> minEdge;
+  std::vector<double> halfT;           ///< t/2 per segment (segmentHalfThickness; 0: hex face) [m]
+  std::vector<SegmentSolid> solids;    ///< the element behind each segment (OUTSIDE THE ELEMENT)
+  double meanEdge_m = 0;               ///< mean segment edge length (the default search margin) [m]
+};
+/// MasterGeometry of `segs` (non-empty).
+MasterGeometry masterGeometry(const fe::Mesh& mesh, const std::vector<SurfaceSegment>& segs);
 /// True when p (positions x, 3 per node) lies outside h's element beyond one of its boundary faces
 /// other than its own face (natural coordinate side·r_axis > 1 + kInsideTolerance); false when
 /// inside, beyond only interior faces or its own face, or when the Newton solve did not converge.
@@ -340,20 +355,22 @@ private:
   std::vector<int> candStart_, cand_;  ///< CSR: candidates of slave k
   std::vector<int> passNodes_;  ///< slaves and segment nodes (for v_max each step)
   SegmentGrid grid_;  ///< search workspace
-  std::vector<double> segMinEdge_;  ///< depth limit × 2: min(shortest edge, element thickness) [m]
+  MasterGeometry master_;  ///< depth limits, half thicknesses, elements behind the segments
   std::vector<SlaveDepthState> depth_;  ///< δ₀, last e and segment per slave [m]
-  std::vector<double> halfT_;       ///< t/2 per segment (0: hex face) [m]
-  std::vector<SegmentSolid> solids_;  ///< the element behind each segment (OUTSIDE THE ELEMENT)
   std::vector<double> side_;        ///< kept side σn per slave (3 each; 0 = none) (SHELL MASTERS)
   int initialCount_ = 0;
   double initialMax_ = 0;
   DepthJump jump_;
   long jumpCount_ = 0;
+  long unconvergedCount_ = 0;
 
 public:
   /// The largest depth jump of the last apply() (slave −1: none), the number of jumps so far.
   const DepthJump& largestDepthJump() const { return jump_; }
   long depthJumpCount() const { return jumpCount_; }
+  /// Candidate projections so far that did not converge (projectOnSegment; dropped by the
+  /// segment choice, header PROJECTION): a diagnostic, 0 in a healthy run.
+  long unconvergedProjectionCount() const { return unconvergedCount_; }
   /// Slave nodes found penetrating at the pass's first step, and the largest δ₀ [m]
   /// (track_initial_penetration; both 0 before the first step).
   int initialPenetrationCount() const { return initialCount_; }
@@ -382,6 +399,7 @@ public:
   double maxInitialPenetration() const { return initialMax_; }
   const DepthJump& largestDepthJump() const { return jump_; }
   long depthJumpCount() const { return jumpCount_; }
+  long unconvergedProjectionCount() const { return unconvergedCount_; }  ///< as NodeToSegmentPass
 
 private:
   void search(const fe::State& s);
@@ -399,14 +417,14 @@ private:
   std::vector<int> candStart_, cand_;
   std::vector<int> passNodes_;
   SegmentGrid grid_;
-  std::vector<double> segMinEdge_;
+  MasterGeometry master_;
   std::vector<SlaveDepthState> depth_;
-  std::vector<double> halfT_, side_;  ///< as NodeToSegmentPass (per segment / per point)
-  std::vector<SegmentSolid> solids_;
+  std::vector<double> side_;  ///< as NodeToSegmentPass (per point)
   int initialCount_ = 0;
   double initialMax_ = 0;
   DepthJump jump_;
   long jumpCount_ = 0;
+  long unconvergedCount_ = 0;
 };
 
 }  // namespace costa::couplings

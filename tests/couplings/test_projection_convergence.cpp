@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "coupling_test_util.h"
+#include "old_projection.h"
 
 namespace costa::couplings {
 namespace {
@@ -62,30 +63,9 @@ void residual(const std::array<Vec3, 4>& x, const Vec3& p, double xi, double eta
   *r2 = (pt - p).dot(xe) / xe.norm();
 }
 
-// The projection as it was until 2026-12-14 (8 clamped Newton steps from the centre), kept here
-// to show its state after 8 iterations.
+// The projection as it was until 2026-12-14 (tests/couplings/old_projection.h).
 void oldProjection(const std::array<Vec3, 4>& x, const Vec3& p, double* xiOut, double* etaOut) {
-  double xi = 0, eta = 0;
-  for (int it = 0; it < 8; ++it) {
-    Vec3 xs = Vec3::Zero(), xe = Vec3::Zero(), xse = Vec3::Zero(), pt = Vec3::Zero();
-    for (int a = 0; a < 4; ++a) {
-      pt += 0.25 * (1 + xi * kXi[a]) * (1 + eta * kEta[a]) * x[a];
-      xs += 0.25 * kXi[a] * (1 + eta * kEta[a]) * x[a];
-      xe += 0.25 * kEta[a] * (1 + xi * kXi[a]) * x[a];
-      xse += 0.25 * kXi[a] * kEta[a] * x[a];
-    }
-    const Vec3 d = pt - p;
-    const double f1 = d.dot(xs), f2 = d.dot(xe);
-    const double j11 = xs.dot(xs), j22 = xe.dot(xe), j12 = xs.dot(xe) + d.dot(xse);
-    const double det = j11 * j22 - j12 * j12;
-    if (!(std::fabs(det) > 0)) break;
-    const double dxi = -(j22 * f1 - j12 * f2) / det, deta = -(-j12 * f1 + j11 * f2) / det;
-    xi = std::clamp(xi + dxi, -kL, kL);
-    eta = std::clamp(eta + deta, -kL, kL);
-    if (std::fabs(dxi) + std::fabs(deta) < 1e-13) break;
-  }
-  *xiOut = xi;
-  *etaOut = eta;
+  old_projection::project(x, p, xiOut, etaOut);
 }
 
 // Closed-form check: the least distance over an (n+1)² grid of (ξ, η) in [−L, L]². The grid
@@ -206,6 +186,59 @@ TEST(ProjectionConvergence, NodeBeyondTheTwistedFaceIsNotInContact) {
   std::printf("active %d depth %.3f mm force %.3f N\n", active, 1e3 * depth, force.norm());
   EXPECT_EQ(active, 0);
   EXPECT_EQ(force.norm(), 0.0);
+  EXPECT_EQ(pass.unconvergedProjectionCount(), 0);  // converged, off the face: no contact, nothing dropped
+}
+
+// The pass counts the candidate projections it drops as unconverged (NodeToSegmentPass::
+// unconvergedProjectionCount; summary.json contact_events.unconverged_projections). A 10 mm hex's
+// top face as the only master segment, a probe node 1 mm inside it: the projection converges
+// (count 0, in contact); with the face collapsed onto the line x = 5 mm (its nodes 0 = 1 and
+// 2 = 3: x_ξ = 0 everywhere, a singular Hessian while the gradient along η is not zero) it does
+// not, once per step, and the node has no contact.
+TEST(ProjectionConvergence, UnconvergedProjectionsAreCounted) {
+  fe::MeshBuilder b;
+  const int master = b.addPart(elasticPart(b, "block"));
+  const int slave = b.addPart(elasticPart(b, "probe"));
+  fe::addBoxMesh(b, master, fe::ElementType::kHex8OnePoint, {0, 0, 0}, {0.01, 0.01, 0.01}, 1, 1, 1);
+  fe::addBoxMesh(b, slave, fe::ElementType::kHex8OnePoint, {0.2, 0.2, 0.2}, {2e-4, 2e-4, 2e-4}, 1, 1, 1);
+  const fe::Mesh mesh = b.build();
+  const int probe = surfaceNodes(mesh, slave)[0];
+  std::vector<SurfaceSegment> top;
+  for (const SurfaceSegment& sg : surfaceSegments(mesh, master)) {
+    bool up = true;
+    for (int a : sg.nodes) up = up && mesh.X[3 * a + 2] > 0.005;
+    if (up) top.push_back(sg);
+  }
+  ASSERT_EQ(top.size(), 1u);
+  SurfaceContactSpec spec = test::surfaceSpec("top", slave, master, SlavePoints::kNodes, 2, false);
+  spec.track_initial_penetration = false;
+  spec.limit_depth_growth = false;
+  NodeToSegmentPass pass(mesh, {probe}, top, spec);
+  fe::ExplicitSolver solver(mesh, {});
+  fe::State st = solver.initialState();
+  st.dt = 1e-6;
+  const double p[3] = {0.004, 0.006, 0.009};
+  for (int d = 0; d < 3; ++d) st.x[3 * probe + d] = p[d];
+  const std::vector<std::uint8_t> live(mesh.nodeCount(), 1);
+  auto step = [&]() {
+    std::fill(st.fExt.begin(), st.fExt.end(), 0.0);
+    int active = 0;
+    double depth = 0;
+    pass.apply(st, live, st.dt, st.dt, &active, &depth);
+    return active;
+  };
+  EXPECT_EQ(step(), 1);
+  EXPECT_EQ(pass.unconvergedProjectionCount(), 0);
+  for (int j = 0; j < 4; ++j) {  // nodes 0, 1 → (5, 0, 10) mm; nodes 2, 3 → (5, 10, 10) mm
+    const int a = top[0].nodes[static_cast<std::size_t>(j)];
+    st.x[3 * a] = 0.005;
+    st.x[3 * a + 1] = j < 2 ? 0.0 : 0.01;
+    st.x[3 * a + 2] = 0.01;
+  }
+  EXPECT_EQ(step(), 0);
+  EXPECT_EQ(pass.unconvergedProjectionCount(), 1);
+  EXPECT_EQ(step(), 0);
+  EXPECT_EQ(pass.unconvergedProjectionCount(), 2);
 }
 
 }  // namespace
