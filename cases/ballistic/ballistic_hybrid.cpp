@@ -42,6 +42,7 @@
 
 #include "cases/ballistic/ballistic_detail.h"
 #include "cases/harness/hybrid_case.h"
+#include "cases/harness/node_trace.h"
 #include "cases/harness/run_summary.h"
 #include "cases/harness/sensors.h"
 #include "cases/harness/table.h"
@@ -254,6 +255,8 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
 
   // ---- 5. outputs ----------------------------------------------------------------------------
   std::filesystem::create_directories(spec.out_dir);
+  // Diagnostic node trace (HybridBodyKeys::node_trace, cases/harness/node_trace.h; off by default).
+  NodeTrace trace(spec.node_trace, hc.hybridBody().mesh, x_start, spec.out_dir);
   std::vector<Column> columns = {{"time", "s"},
                                  {"impact_force", "N"},
                                  {"impact_force_fe", "N"},
@@ -355,6 +358,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
   // Every step (pre_step: the forces of the step about to be taken, at its start state).
   auto perStep = [&](HybridCase& c) {
     const double t = c.time();
+    trace.sample(t, c.steps(), c.sim().feState());
     if (c.steps() > 0) {
       dt_min = std::min(dt_min, t - t_prev);
       dt_max = std::max(dt_max, t - t_prev);
@@ -463,6 +467,7 @@ BallisticResult runBallisticHybrid(const BallisticSpec& spec, const BallisticCon
   progress.finish(hc.time(), status);
   hc.addErosionSummary(summary, status, "ballistic (hybrid)");  // erode_inverted_parts: said loudly
   hc.addEnergyJumpSummary(summary, "ballistic (hybrid)");
+  if (trace.on()) summary["node_trace"] = trace.summary();
   hc.addContactEventSummary(summary, "ballistic (hybrid)");  // abnormal contact steps, as the sled
 
   // ---- 7. summary ----------------------------------------------------------------------------

@@ -10,6 +10,7 @@ add_library(costa_case_harness STATIC
   hybrid_case.cpp
   body_keys.cpp
   contact_curves.cpp
+  node_trace.cpp
   sensors.cpp)
 target_link_libraries(costa_case_harness
   PUBLIC costa_models costa_models_body costa_rigid costa_rigid_contact costa_analysis costa_core CLI11::CLI11

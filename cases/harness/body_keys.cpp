@@ -54,6 +54,7 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
     }
     std::sort(k.rib_profile_times_s.begin(), k.rib_profile_times_s.end());
   }
+  readNodeTraceKeys(s, k.node_trace);
   // Every value is checked where the body reads it (models checkBodyOptions, checkOrganOptions);
   // the messages name the --set key.
   models::BodyOptions bo;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cases/harness/node_trace.h"
 #include "cases/harness/options.h"
 #include "models/body/hybrid_body.h"
 #include "src/core/json_file.h"
@@ -80,6 +81,11 @@ struct HybridBodyKeys {
   /// HybridCaseOptions::rib_profile_times_s: `--set rib_profile_times_s=T1,T2,...` [s, >= 0],
   /// extra rib profiles (rib_profile_<T ms>ms.csv); sorted when read.
   std::vector<double> rib_profile_times_s;
+  /// The diagnostic node trace (cases/harness/node_trace.h, not a BodyOptions field; off by
+  /// default): `--set trace_parts=P1,P2 [--set trace_near_part=Q --set trace_near_m=R]
+  /// --set trace_from_s=T0 --set trace_to_s=T1` writes trace.csv / trace_mesh.csv (the keys,
+  /// their checks and the files' columns: node_trace.h).
+  NodeTraceKeys node_trace;
 };
 
 /// Reads the keys from `s` into `keys` (absent: the value already there). `shoulder_fe_bones`
@@ -96,8 +102,8 @@ struct HybridBodyKeys {
 /// hourglass other than part | viscous | stiffness | shear_stiffness | assumed_strain,
 /// hourglass_coefficient
 /// outside [0, 1], mass_scaling_dt_s negative or not finite, energy_blowup_fraction or energy_jump_fraction negative or NaN,
-/// rib_profile_times_s not a comma-separated list of times >= 0, or (Settings) a value of the
-/// wrong type.
+/// rib_profile_times_s not a comma-separated list of times >= 0, the trace_* keys as
+/// readNodeTraceKeys (node_trace.h) says, or (Settings) a value of the wrong type.
 void readHybridBodyKeys(Settings& s, HybridBodyKeys& keys);
 
 /// Adds the keys to the JSON object `into` (summary.json and its "settings"); shoulder_fe_bones

@@ -18,6 +18,7 @@
 
 #include "cases/harness/contact_curves.h"
 #include "cases/harness/hybrid_case.h"
+#include "cases/harness/node_trace.h"
 #include "cases/harness/rigid_loop.h"
 #include "cases/harness/run_summary.h"
 #include "cases/harness/sensors.h"
@@ -784,53 +785,9 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
 
   FirstTouch first_touch(spec.out_dir + "/first_touch.csv", skin, hb.mesh.mass, shape, k_imp, d, spec.first_touch_trace_s > 0);
   Progress progress("pendulum " + setup.name + " (hybrid)", spec.end_time_s, spec.progress);
-  // Diagnostic node trace (PendulumSpec::trace_parts): the nodes, then trace_mesh.csv.
-  std::vector<int> trace_nodes;
-  std::ofstream trace_out;
-  if (!spec.trace_parts.empty()) {
-    std::set<std::string> names;
-    std::stringstream ss(spec.trace_parts);
-    for (std::string item; std::getline(ss, item, ',');)
-      if (!item.empty()) names.insert(item);
-    std::vector<int> owner(hb.mesh.X.size() / 3, -1);
-    std::set<int> traced;
-    for (const auto& blk : hb.mesh.blocks) {
-      for (int a : blk.conn) owner[static_cast<std::size_t>(a)] = blk.part;
-      if (names.count(hb.mesh.parts[static_cast<std::size_t>(blk.part)].name)) traced.insert(blk.conn.begin(), blk.conn.end());
-    }
-    if (traced.empty()) throw InputError("--set trace_parts: no nodes in `" + spec.trace_parts + "`");
-    const std::vector<int> core(traced.begin(), traced.end());
-    for (const auto& blk : hb.mesh.blocks) {
-      if (hb.mesh.parts[static_cast<std::size_t>(blk.part)].name != spec.trace_near_part) continue;
-      for (int a : blk.conn)
-        for (int b : core) {
-          double r2 = 0;
-          for (int q = 0; q < 3; ++q) r2 += std::pow(X0[3 * a + q] - X0[3 * b + q], 2);
-          if (r2 < spec.trace_near_m * spec.trace_near_m) {
-            traced.insert(a);
-            break;
-          }
-        }
-    }
-    trace_nodes.assign(traced.begin(), traced.end());
-    std::ofstream mesh_out(spec.out_dir + "/trace_mesh.csv");
-    mesh_out << std::setprecision(9);
-    for (int a : trace_nodes)
-      mesh_out << "node," << a << "," << (owner[a] >= 0 ? hb.mesh.parts[owner[a]].name : "") << "," << X0[3 * a] << ","
-               << X0[3 * a + 1] << "," << X0[3 * a + 2] << "," << hb.mesh.mass[a] << "\n";
-    names.insert(spec.trace_near_part);
-    for (const auto& blk : hb.mesh.blocks) {
-      const std::string& pn = hb.mesh.parts[static_cast<std::size_t>(blk.part)].name;
-      if (!names.count(pn) || (blk.nodesPerElement != 8 && blk.nodesPerElement != 4)) continue;
-      for (int e = 0; e < blk.size(); ++e) {
-        mesh_out << "elem," << pn << "," << e;
-        for (int j = 0; j < blk.nodesPerElement; ++j) mesh_out << "," << blk.conn[static_cast<std::size_t>(blk.nodesPerElement * e + j)];
-        mesh_out << "\n";
-      }
-    }
-    trace_out.open(spec.out_dir + "/trace.csv");
-    trace_out << std::setprecision(10) << "t_s,step,node,x,y,z,vx,vy,vz,fx,fy,fz\n";
-  }
+  // Diagnostic node trace (HybridBodyKeys::node_trace; off by default): trace_mesh.csv now,
+  // trace.csv each step in its window (cases/harness/node_trace.h).
+  NodeTrace trace(spec.node_trace, hb.mesh, X0, spec.out_dir);
   analysis::Series force_t{{}, {}, "impact_force", "N"}, defl_t{{}, {}, "deflection", "m"};
   double drive_impulse = 0.0, t_contact = -1.0, face_at_contact = 0.0;
   double peak_force = 0.0, peak_time = 0.0, peak_defl = 0.0;
@@ -921,15 +878,7 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
   // stage's force in the buffer), no torque from the rigid stage.
   auto pre_step = [&](HybridCase& c) {
     observe(c);
-    if (!trace_nodes.empty() && c.time() >= spec.trace_from_s && c.time() <= spec.trace_to_s) {
-      const fe::State& fs = c.sim().feState();
-      for (int a : trace_nodes) {
-        trace_out << c.time() << "," << c.steps() << "," << a;
-        for (const std::vector<double>* v : {&fs.x, &fs.v, &fs.fExt})
-          for (int q = 0; q < 3; ++q) trace_out << "," << (*v)[static_cast<std::size_t>(3 * a + q)];
-        trace_out << "\n";
-      }
-    }
+    trace.sample(c.time(), c.steps(), c.sim().feState());
     t_step_start = c.time();
     if (c.time() < spec.first_touch_trace_s) first_touch.sample(c);
     F_drive = Vec3::Zero();
@@ -995,6 +944,7 @@ PendulumResult runPendulumHybrid(const PendulumSpec& spec, const PendulumSetup& 
     summary["first_touch"] = first_touch.report(spec.fe_contact_soft_scale, spec.fe_contact_damping_ratio, m_imp, speed);
   if (!substitutions.empty()) summary["substitutions"] = substitutions;
   addHybridBodyKeys(summary, spec);
+  if (trace.on()) summary["node_trace"] = trace.summary();
   if (!spec.organs)
     summary["ratings_note"] = "thorax WITHOUT organs (--set organs=false, BodyOptions::organs = false): the wall and "
                               "rib cage alone; the ratings are of that body, not of the full model";
@@ -1147,11 +1097,6 @@ void readPendulumSettings(Settings& s, PendulumSpec& spec) {
   spec.accelerometer_radius_m = s.number("accelerometer_radius_m", spec.accelerometer_radius_m);
   spec.contour_interval_s = s.number("contour_interval_s", spec.contour_interval_s);
   spec.first_touch_trace_s = s.number("first_touch_trace_s", spec.first_touch_trace_s);
-  spec.trace_parts = s.text("trace_parts", spec.trace_parts);
-  spec.trace_near_part = s.text("trace_near_part", spec.trace_near_part);
-  spec.trace_near_m = s.number("trace_near_m", spec.trace_near_m);
-  spec.trace_from_s = s.number("trace_from_s", spec.trace_from_s);
-  spec.trace_to_s = s.number("trace_to_s", spec.trace_to_s);
   if (!(spec.first_touch_trace_s >= 0)) throw InputError("--set first_touch_trace_s: expected >= 0 s");
   if (!(spec.tti_age_years >= 0)) throw InputError("--set tti_age_years: expected >= 0 years");
   if (!(spec.tti_mass_kg > 0)) throw InputError("--set tti_mass_kg: expected > 0 kg");

@@ -77,14 +77,7 @@ struct PendulumSpec : HybridBodyKeys {
   /// Hybrid body: first_touch.csv every FE step up to this time, and summary.json "first_touch"
   /// (the spike when the impactor meets the skin) [s]; 0: off.
   double first_touch_trace_s = 0.002;
-  /// Diagnostic node trace (hybrid body; off by default): trace.csv gets, every FE step with
-  /// trace_from_s <= t <= trace_to_s, each traced node's x [m], v [m/s] and f_ext of the last
-  /// step [N] (contact forces included); traced = every node of the parts in trace_parts
-  /// (comma list), plus the nodes of trace_near_part within trace_near_m [m] of one of them at
-  /// t = 0. trace_mesh.csv: the traced nodes' part and X, and the hex/shell connectivity of the
-  /// named parts (block-local element index), to recompute the contact offline.
-  std::string trace_parts, trace_near_part;
-  double trace_near_m = 0.05, trace_from_s = 0, trace_to_s = 0;
+  // The diagnostic node trace (trace_parts, ...): HybridBodyKeys::node_trace (cases/harness/node_trace.h).
   // rib_profile_times_s: a HybridBodyKeys key (cases/harness/body_keys.h), written by HybridCase.
   // Settings (--set KEY=VALUE / --config), read by readPendulumSettings:
   double dt_s = 2e-5;

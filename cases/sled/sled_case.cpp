@@ -11,6 +11,7 @@
 
 #include "cases/harness/contact_curves.h"
 #include "cases/harness/hybrid_case.h"
+#include "cases/harness/node_trace.h"
 #include "cases/harness/rigid_loop.h"
 #include "cases/harness/run_summary.h"
 #include "cases/harness/sensors.h"
@@ -417,6 +418,8 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   };
   writeSummary("running", 0.0, 0);
 
+  // Diagnostic node trace (HybridBodyKeys::node_trace, cases/harness/node_trace.h; off by default).
+  NodeTrace trace(spec.node_trace, hb.mesh, X0, spec.out_dir);
   double peak_total = 0.0, peak_total_t = 0.0;
   std::vector<double> peak_y(plate_index.size(), 0.0), peak_y_t(plate_index.size(), 0.0);
   double next_summary = 0.01;
@@ -424,6 +427,7 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   // Peaks are taken at every step (pre_step runs with the forces of the step about to be taken).
   auto peaks = [&](HybridCase& c) {
     const double t = c.time();
+    trace.sample(t, c.steps(), c.sim().feState());
     double total = 0.0;
     for (std::size_t k = 0; k < plate_index.size(); ++k) {
       const double fy = c.obstacleForce(plate_index[k]).y();
@@ -504,6 +508,7 @@ SledResult runSledHybrid(const SledSpec& spec, const std::map<std::string, std::
   hc.addErosionSummary(summary, status, "sled (hybrid)");
   hc.addContactEventSummary(summary, "sled (hybrid)");
   hc.addEnergyJumpSummary(summary, "sled (hybrid)");
+  if (trace.on()) summary["node_trace"] = trace.summary();
   // Sensors and the thesis's results, also for a run that stopped (up to the time reached).
   summary["thesis_results"] = thesis_results;
   summary["thesis_results_file"] = thesis_file;

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cases/ballistic/ballistic_case.h"
 #include "cases/harness/hybrid_case.h"
@@ -28,6 +30,19 @@ Spec specFrom(const std::vector<std::string>& sets) {
   readSettings(s, spec);
   s.rejectUnused();  // every key given was read by the case
   return spec;
+}
+
+/// hourglass=`form` and hourglass_coefficient=`coefficient` (as given) reach the body options and
+/// hybridBodyKeysJson.
+template <class Spec>
+void expectHourglassKeysReach(const std::string& form, const std::string& coefficient, double coefficient_value) {
+  const Spec spec = specFrom<Spec>({"hourglass=" + form, "hourglass_coefficient=" + coefficient});
+  const costa::models::BodyOptions bo = hybridBodyOptions(spec, "standing", "");
+  EXPECT_EQ(bo.hourglass, form);
+  EXPECT_DOUBLE_EQ(bo.hourglass_coefficient, coefficient_value);
+  const costa::Json j = hybridBodyKeysJson(spec);
+  EXPECT_EQ(j["hourglass"], form);
+  EXPECT_EQ(j["hourglass_coefficient"], coefficient_value);
 }
 
 }  // namespace
@@ -137,24 +152,13 @@ TYPED_TEST(CaseBodyKeys, HourglassKeysReachTheBodyOptions) {
   EXPECT_EQ(b0.hourglass, defaults.hourglass);
   EXPECT_EQ(b0.hourglass, "part");
   EXPECT_EQ(b0.hourglass_coefficient, 0.0);
-  const TypeParam spec = specFrom<TypeParam>({"hourglass=shear_stiffness", "hourglass_coefficient=0.05"});
-  const costa::models::BodyOptions bo = hybridBodyOptions(spec, "standing", "");
-  EXPECT_EQ(bo.hourglass, "shear_stiffness");
-  EXPECT_DOUBLE_EQ(bo.hourglass_coefficient, 0.05);
-  const costa::Json j = hybridBodyKeysJson(spec);
-  EXPECT_EQ(j["hourglass"], "shear_stiffness");
-  EXPECT_EQ(j["hourglass_coefficient"], 0.05);
+  expectHourglassKeysReach<TypeParam>("shear_stiffness", "0.05", 0.05);
 }
 
 // hourglass=assumed_strain (deformable/mesh.h HourglassForm::kAssumedStrain) reaches the body
 // options and summary.json; a bad value's error names the key and lists assumed_strain.
 TYPED_TEST(CaseBodyKeys, AssumedStrainHourglassReachesTheBodyOptions) {
-  const TypeParam spec = specFrom<TypeParam>({"hourglass=assumed_strain", "hourglass_coefficient=1"});
-  const costa::models::BodyOptions bo = hybridBodyOptions(spec, "standing", "");
-  EXPECT_EQ(bo.hourglass, "assumed_strain");
-  EXPECT_DOUBLE_EQ(bo.hourglass_coefficient, 1.0);
-  const costa::Json j = hybridBodyKeysJson(spec);
-  EXPECT_EQ(j["hourglass"], "assumed_strain");
+  expectHourglassKeysReach<TypeParam>("assumed_strain", "1", 1.0);
   try {
     specFrom<TypeParam>({"hourglass=asqbi"});
     ADD_FAILURE() << "hourglass=asqbi: no InputError";
@@ -237,6 +241,39 @@ TYPED_TEST(CaseBodyKeys, BadValuesAreInputErrorsNamingTheKey) {
       ADD_FAILURE() << set << ": no InputError";
     } catch (const costa::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(set.substr(0, set.find('='))), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The diagnostic node trace keys (cases/harness/node_trace.h, HybridBodyKeys::node_trace) are read
+// by the three cases alike: defaults off, values reach the spec; a bad value's InputError names
+// its key.
+TYPED_TEST(CaseBodyKeys, NodeTraceKeysReachTheSpecAndBadValuesNameTheKey) {
+  const TypeParam d = specFrom<TypeParam>({});
+  EXPECT_FALSE(d.node_trace.on());
+  EXPECT_EQ(d.node_trace.near_m, 0.05);
+  const TypeParam spec = specFrom<TypeParam>({"trace_parts=a,b", "trace_near_part=c", "trace_near_m=0.02",
+                                              "trace_from_s=0.001", "trace_to_s=0.002"});
+  EXPECT_TRUE(spec.node_trace.on());
+  EXPECT_EQ(spec.node_trace.parts, "a,b");
+  EXPECT_EQ(spec.node_trace.near_part, "c");
+  EXPECT_DOUBLE_EQ(spec.node_trace.near_m, 0.02);
+  EXPECT_DOUBLE_EQ(spec.node_trace.from_s, 0.001);
+  EXPECT_DOUBLE_EQ(spec.node_trace.to_s, 0.002);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"trace_parts=a", "trace_near_m=0"}, "trace_near_m"},
+      {{"trace_parts=a", "trace_near_m=-0.01"}, "trace_near_m"},
+      {{"trace_parts=a", "trace_near_m=inf"}, "trace_near_m"},
+      {{"trace_parts=a", "trace_from_s=-1e-3"}, "trace_from_s"},
+      {{"trace_parts=a", "trace_from_s=0.002", "trace_to_s=0.001"}, "trace_to_s"},
+      {{"trace_near_part=c", "trace_to_s=0.001"}, "trace_near_part"},
+  };
+  for (const auto& [sets, key] : bad) {
+    try {
+      specFrom<TypeParam>(sets);
+      ADD_FAILURE() << key << ": no InputError";
+    } catch (const costa::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--set " + key), std::string::npos) << e.what();
     }
   }
 }

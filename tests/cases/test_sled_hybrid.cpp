@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "src/core/json_file.h"
@@ -194,6 +196,108 @@ TEST(SledHybrid, BadOrganKeysAreInputErrors) {
                            out + ".err");
     EXPECT_EQ(rc, 2) << set;
     const std::string key = set.substr(0, set.find('='));
+    EXPECT_NE(readAll(out + ".err").find(key), std::string::npos) << set << ": " << readAll(out + ".err");
+  }
+}
+
+namespace {
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  return out;
+}
+
+std::vector<std::string> readLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+}  // namespace
+
+// The diagnostic node trace (cases/harness/node_trace.h) on the hybrid sled (the pendulum's keys):
+// 0.5 ms, deformable abdomen and pelvis, the nodes of kTracePart and those of kNearPart within 20 mm of them,
+// window [0.1, 0.3] ms. trace_mesh.csv: one `node` row per traced node (ascending, its part one of
+// the two), then `elem` rows of the two parts (hexes: 8 nodes); trace.csv: the header, then per FE
+// step in the window one row per traced node in that order, 12 columns, steps consecutive and
+// times inside the window; summary node_trace counts the same nodes and rows. Also summary
+// contact_events.unconverged_projections (couplings/surface_contact.h PROJECTION) is written.
+TEST(SledHybrid, NodeTraceWritesTheTraceFiles) {
+  const std::string kTracePart = "pelvis_tissue", kNearPart = "abdomen";
+  std::string out;
+  const costa::Json s = runSledSummary(
+      "trace",
+      "--wall nhtsa --deformable abdomen,pelvis --resolution coarse --end-time 0.0005 --quiet --set trace_parts=" +
+          kTracePart +
+          " --set trace_near_part=" + kNearPart + " --set trace_near_m=0.02 --set trace_from_s=0.0001 --set trace_to_s=0.0003",
+      0, out);
+  ASSERT_EQ(s["status"], "completed");
+  ASSERT_TRUE(s.contains("node_trace"));
+  const std::size_t n = s["node_trace"]["nodes"].get<std::size_t>();
+  ASSERT_GT(n, 0u);
+  const std::vector<std::string> mesh = readLines(out + "/trace_mesh.csv");
+  std::vector<int> nodes;
+  bool near_seen = false;
+  std::size_t elems = 0;
+  for (const std::string& l : mesh) {
+    const std::vector<std::string> f = splitCsvLine(l);
+    ASSERT_GE(f.size(), 3u) << l;
+    if (f[0] == "node") {
+      ASSERT_EQ(f.size(), 7u) << l;
+      EXPECT_EQ(elems, 0u) << "node rows come first";
+      EXPECT_TRUE(f[2] == kTracePart || f[2] == kNearPart) << l;
+      near_seen = near_seen || f[2] == kNearPart;
+      nodes.push_back(std::stoi(f[1]));
+      if (nodes.size() > 1) {
+        EXPECT_LT(nodes[nodes.size() - 2], nodes.back());
+      }
+    } else {
+      ASSERT_EQ(f[0], "elem") << l;
+      EXPECT_TRUE(f[1] == kTracePart || f[1] == kNearPart) << l;
+      EXPECT_TRUE(f.size() == 3 + 8 || f.size() == 3 + 4) << l;
+      ++elems;
+    }
+  }
+  EXPECT_EQ(nodes.size(), n);
+  EXPECT_TRUE(near_seen) << "no node of " << kNearPart << " within 20 mm";
+  EXPECT_GT(elems, 0u);
+  const std::vector<std::string> rows = readLines(out + "/trace.csv");
+  ASSERT_GT(rows.size(), 1u);
+  EXPECT_EQ(rows[0], "t_s,step,node,x,y,z,vx,vy,vz,fx,fy,fz");
+  ASSERT_EQ((rows.size() - 1) % n, 0u) << rows.size() - 1 << " rows, " << n << " nodes";
+  const std::size_t steps = (rows.size() - 1) / n;
+  EXPECT_GE(steps, 2u);
+  EXPECT_EQ(s["node_trace"]["rows"].get<std::size_t>(), rows.size() - 1);
+  long first_step = -1;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::vector<std::string> f = splitCsvLine(rows[r]);
+    ASSERT_EQ(f.size(), 12u) << rows[r];
+    const std::size_t k = (r - 1) / n, j = (r - 1) % n;
+    const double t = std::stod(f[0]);
+    const long step = std::stol(f[1]);
+    EXPECT_GE(t, 0.0001);
+    EXPECT_LE(t, 0.0003);
+    if (r == 1) first_step = step;
+    EXPECT_EQ(step, first_step + static_cast<long>(k)) << rows[r];
+    EXPECT_EQ(std::stoi(f[2]), nodes[j]) << rows[r];
+    for (std::size_t c = 3; c < 12; ++c) EXPECT_TRUE(std::isfinite(std::stod(f[c]))) << rows[r];
+  }
+  ASSERT_TRUE(s["contact_events"].contains("unconverged_projections"));
+  EXPECT_GE(s["contact_events"]["unconverged_projections"]["total"].get<long>(), 0);
+}
+
+// Bad trace values stop the sled before the run with the key named (exit status 2).
+TEST(SledHybrid, BadNodeTraceKeysAreInputErrors) {
+  const std::string out = tempDir("badtrace");
+  for (const std::string set : {"trace_parts=no_such_part", "trace_near_m=-1", "trace_to_s=-1"}) {
+    const int rc = runSled("--wall nhtsa --deformable pelvis --resolution coarse --end-time 0.0005 --quiet --set " + set +
+                               " --out " + out,
+                           out + ".err");
+    EXPECT_EQ(rc, 2) << set;
+    const std::string key = "--set " + set.substr(0, set.find('='));
     EXPECT_NE(readAll(out + ".err").find(key), std::string::npos) << set << ": " << readAll(out + ".err");
   }
 }
