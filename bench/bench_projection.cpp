@@ -16,8 +16,8 @@
 // Measured 2026-12-15 (2 cores, load average 4.8–5.5: the lead's long run and two engineers;
 // --benchmark_repetitions=5, median CPU time per projection; wall time was ~2× CPU under the load):
 //   face       projectOnSegment (iterations)   old 8-step Newton
-//   flat           94.5 ns (1)                     51.2 ns (stops at |Δ| < 1e-13 after 2 steps)
-//   flat-off       92.9 ns (1)                    199 ns   (8 steps: the clamped step never shrinks)
+//   flat           94.5 ns (1)                     51.2 ns (stops early: |Δ| < 1e-13)
+//   flat-off       92.9 ns (1)                    199 ns   (all 8: its step to the minimum outside the box is clamped back each time)
 //   twisted       129 ns   (2)                    203 ns   (8 steps, not converged: 8.8 / −22.9 mm)
 // No body-sized NodeToSegmentPass benchmark exists yet; the coarse body step (bench_body_step.cpp)
 // reports the contact stage as contact_us.

@@ -48,6 +48,19 @@ costa::Json runSledSummary(const std::string& name, const std::string& args, int
   return costa::readJsonFile(out + "/summary.json");
 }
 
+/// Runs build/bin/sled `args` once with each `--set` item of `sets` (into tempDir(name)); each must
+/// stop with exit status 2 (InputError) and a message that holds `prefix` + the item's key.
+void expectBadSetsNameTheirKey(const std::string& name, const std::string& args, const std::vector<std::string>& sets,
+                               const std::string& prefix) {
+  const std::string out = tempDir(name);
+  for (const std::string& set : sets) {
+    const int rc = runSled(args + " --set " + set + " --out " + out, out + ".err");
+    EXPECT_EQ(rc, 2) << set;
+    const std::string key = prefix + set.substr(0, set.find('='));
+    EXPECT_NE(readAll(out + ".err").find(key), std::string::npos) << set << ": " << readAll(out + ".err");
+  }
+}
+
 // One run shared by the tests: 16 ms at 6.67 m/s, 5 mm gap. The rigid thighs and arms reach the
 // plates first (~1 ms); the FE pelvis skin loads the pelvis plate from ~12 ms (5.3 kN at 15 ms in
 // the full run), so 16 ms exercises both sides of the contact (~2.5 s of CPU).
@@ -189,15 +202,8 @@ TEST(SledHybrid, AnUnstableRunKeepsItsEnergyAndImpulseBalanceToTheStop) {
 }
 
 TEST(SledHybrid, BadOrganKeysAreInputErrors) {
-  const std::string out = tempDir("badorgans");
-  for (const std::string set : {"organs=maybe", "cavity=hollow", "organ_contact=sometimes"}) {
-    const int rc = runSled("--wall nhtsa --deformable thorax --resolution coarse --end-time 0.001 --quiet --set " + set +
-                               " --out " + out,
-                           out + ".err");
-    EXPECT_EQ(rc, 2) << set;
-    const std::string key = set.substr(0, set.find('='));
-    EXPECT_NE(readAll(out + ".err").find(key), std::string::npos) << set << ": " << readAll(out + ".err");
-  }
+  expectBadSetsNameTheirKey("badorgans", "--wall nhtsa --deformable thorax --resolution coarse --end-time 0.001 --quiet",
+                            {"organs=maybe", "cavity=hollow", "organ_contact=sometimes"}, "");
 }
 
 namespace {
@@ -291,13 +297,6 @@ TEST(SledHybrid, NodeTraceWritesTheTraceFiles) {
 
 // Bad trace values stop the sled before the run with the key named (exit status 2).
 TEST(SledHybrid, BadNodeTraceKeysAreInputErrors) {
-  const std::string out = tempDir("badtrace");
-  for (const std::string set : {"trace_parts=no_such_part", "trace_near_m=-1", "trace_to_s=-1"}) {
-    const int rc = runSled("--wall nhtsa --deformable pelvis --resolution coarse --end-time 0.0005 --quiet --set " + set +
-                               " --out " + out,
-                           out + ".err");
-    EXPECT_EQ(rc, 2) << set;
-    const std::string key = "--set " + set.substr(0, set.find('='));
-    EXPECT_NE(readAll(out + ".err").find(key), std::string::npos) << set << ": " << readAll(out + ".err");
-  }
+  expectBadSetsNameTheirKey("badtrace", "--wall nhtsa --deformable pelvis --resolution coarse --end-time 0.0005 --quiet",
+                            {"trace_parts=no_such_part", "trace_near_m=-1", "trace_to_s=-1"}, "--set ");
 }
