@@ -531,9 +531,11 @@ void ExplicitSolver::runTask(const ElementTask& t, State& s, ChunkSum& cs) const
               ElementResult r = beam2::force<M>(p, &hist[np * e], &bs.stress[np * e],
                                                 &bs.frame[3 * e], &blk.conn[2 * e],
                                                 blk.refVolume[e], sec, in, w, f, mom, allFailed);
-              // The whole section has failed, or the part's fraction of its points.
+              // The whole section has failed, or the part's fraction of its points; never with
+              // crack closure (a cracked fibre still carries compression: elastic_failure.h).
               r.failedPoints = failedPoints<M>(&hist[np * e], np);
-              r.materialFailed = allFailed || (erodeAt <= np && r.failedPoints >= erodeAt);
+              r.materialFailed = !crackClosure<M>(p) &&
+                                 (allFailed || (erodeAt <= np && r.failedPoints >= erodeAt));
               return r;
             });
           }

@@ -26,6 +26,7 @@ void readHybridBodyKeys(Settings& s, HybridBodyKeys& k) {
   k.organ_contact_face_gauss_order = s.integer("organ_contact_face_gauss_order", k.organ_contact_face_gauss_order);
   k.rib_material = s.text("rib_material", k.rib_material);
   k.rib_failure_stress_Pa = s.number("rib_failure_stress_Pa", k.rib_failure_stress_Pa);
+  k.rib_fracture = s.text("rib_fracture", k.rib_fracture);
   k.cartilage_E_Pa = s.number("cartilage_E_Pa", k.cartilage_E_Pa);
   k.sternocostal = s.text("sternocostal", k.sternocostal);
   k.thoracic_wall_element = s.text("thoracic_wall_element", k.thoracic_wall_element);
@@ -80,6 +81,7 @@ void addHybridBodyKeys(Json& into, const HybridBodyKeys& k) {
   into["organ_contact_face_gauss_order"] = k.organ_contact_face_gauss_order;
   into["rib_material"] = k.rib_material;
   into["rib_failure_stress_Pa"] = k.rib_failure_stress_Pa;
+  into["rib_fracture"] = k.rib_fracture;
   into["cartilage_E_Pa"] = k.cartilage_E_Pa;
   into["sternocostal"] = k.sternocostal;
   into["thoracic_wall_element"] = k.thoracic_wall_element;
@@ -117,6 +119,7 @@ void applyHybridBodyKeys(const HybridBodyKeys& k, models::BodyOptions& bo) {
   bo.organ_contact_face_gauss_order = k.organ_contact_face_gauss_order;
   bo.rib_material = k.rib_material;
   bo.rib_failure_stress_Pa = k.rib_failure_stress_Pa;
+  bo.rib_fracture = k.rib_fracture;
   bo.cartilage_E_Pa = k.cartilage_E_Pa;
   bo.sternocostal = k.sternocostal;
   bo.thoracic_wall_element = k.thoracic_wall_element;
@@ -143,6 +146,7 @@ HybridBodyKeys hybridBodyKeysFrom(const models::BodyOptions& bo) {
   k.organ_contact_face_gauss_order = bo.organ_contact_face_gauss_order;
   k.rib_material = bo.rib_material;
   k.rib_failure_stress_Pa = bo.rib_failure_stress_Pa;
+  k.rib_fracture = bo.rib_fracture;
   k.cartilage_E_Pa = bo.cartilage_E_Pa;
   k.sternocostal = bo.sternocostal;
   k.thoracic_wall_element = bo.thoracic_wall_element;

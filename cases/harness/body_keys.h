@@ -41,6 +41,10 @@ struct HybridBodyKeys {
   /// BodyOptions::rib_failure_stress_Pa: tensile failure stress of the elastic_rate_failure ribs
   /// and sternum [Pa]; 0 = no failure ("fractures off", a decomposition option).
   double rib_failure_stress_Pa = models::BodyOptions{}.rib_failure_stress_Pa;
+  /// BodyOptions::rib_fracture: erode (default: a fractured point carries nothing, the element
+  /// erodes) | crack_closure (a fractured point carries compression across its closed crack;
+  /// elastic_rate_failure only).
+  std::string rib_fracture = models::BodyOptions{}.rib_fracture;
   /// BodyOptions::cartilage_E_Pa: costal cartilage Young's modulus [Pa]; 0 = the cavity layout's.
   double cartilage_E_Pa = models::BodyOptions{}.cartilage_E_Pa;
   /// BodyOptions::sternocostal: compliant (near-pin, default) | rigid.
@@ -91,7 +95,9 @@ struct HybridBodyKeys {
 /// organ_glue_max_gap_m < 0, organ_lung_mesh other than cgrid | smooth,
 /// organ_contact_face_gauss_order outside 0..4, rib_material other than elastic_rate_failure |
 /// piecewise_linear_plasticity | plasticity_kindig_section | plasticity_kindig_failure,
-/// rib_failure_stress_Pa or cartilage_E_Pa < 0, sternocostal other than compliant | rigid,
+/// rib_failure_stress_Pa or cartilage_E_Pa < 0, rib_fracture other than erode | crack_closure
+/// (or crack_closure with a rib_material other than elastic_rate_failure), sternocostal other
+/// than compliant | rigid,
 /// thoracic_wall_element other than one_point | selective,
 /// hourglass other than part | viscous | stiffness | shear_stiffness | assumed_strain,
 /// hourglass_coefficient

@@ -331,7 +331,17 @@ FractureMonitor::FractureMonitor(const fe::Mesh& mesh, const std::vector<double>
     w.chain_order.assign(static_cast<std::size_t>(ne), -1);
     w.s_over_L.assign(static_cast<std::size_t>(ne), 0.0);
     w.mid.assign(static_cast<std::size_t>(ne), SensorVec3::Zero());
-    w.eroded.assign(static_cast<std::size_t>(ne), 0);
+    w.fractured.assign(static_cast<std::size_t>(ne), 0);
+    // Crack closure (a cracked point carries compression; the element does not erode): read
+    // from the part's material card (fe::beam2::crackClosure, false for every other material).
+    const fe::Part& part = mesh.parts[static_cast<std::size_t>(blk.part)];
+    w.crack_closure = std::visit(
+        [](const auto& card) {
+          using M = typename std::decay_t<decltype(card)>::Material;
+          return fe::beam2::crackClosure<M>(card.params);
+        },
+        mesh.materials[static_cast<std::size_t>(part.material)]);
+    w.section_points = blk.pointsPerElement / 2;
     w.len.assign(static_cast<std::size_t>(ne), 0.0);
     w.forward.assign(static_cast<std::size_t>(ne), 1);
     std::vector<double> s_mid(static_cast<std::size_t>(ne), 0.0);
@@ -369,19 +379,49 @@ FractureMonitor::FractureMonitor(const fe::Mesh& mesh, const std::vector<double>
 
 int FractureMonitor::watchedElements() const {
   int n = 0;
-  for (const Watched& w : parts_) n += static_cast<int>(w.eroded.size());
+  for (const Watched& w : parts_) n += static_cast<int>(w.fractured.size());
   return n;
 }
+
+namespace {
+/// Whether element e of a beam block has a Gauss section (np points each, 2 per element) all of
+/// whose points have failed.
+template <class H>
+bool throughCracked(const std::vector<H>& h, std::size_t e, int np) {
+  if constexpr (!fe::HasFailedFlag<H>::value) {
+    (void)h, (void)e, (void)np;
+    return false;
+  } else {
+    const std::size_t n = static_cast<std::size_t>(np), first = e * 2 * n;
+    if (first + 2 * n > h.size()) return false;
+    for (std::size_t g = 0; g < 2; ++g) {
+      bool all = true;
+      for (std::size_t k = 0; k < n && all; ++k) all = h[first + g * n + k].failed;
+      if (all) return true;
+    }
+    return false;
+  }
+}
+}  // namespace
 
 void FractureMonitor::update(double t, const fe::State& state) {
   for (Watched& w : parts_) {
     const fe::BlockState& bs = state.blocks[static_cast<std::size_t>(w.block)];
     if (bs.status.empty()) continue;
-    for (std::size_t e = 0; e < w.eroded.size(); ++e) {
+    // Through-cracked elements of a crack-closure part: scanned when the failed-point count moved.
+    const bool scan = w.crack_closure && bs.failedPoints != w.failed_seen;
+    if (scan) w.failed_seen = bs.failedPoints;
+    for (std::size_t e = 0; e < w.fractured.size(); ++e) {
       // 1 eroded; 2, 3: inverted / material failed this step, eroded before the next.
-      if (w.eroded[e] || bs.status[e] == 0) continue;
-      w.eroded[e] = 1;
+      if (w.fractured[e]) continue;
+      const bool eroded = bs.status[e] != 0;
+      const bool cracked =
+          !eroded && scan && w.section_points > 0 &&
+          std::visit([&](const auto& v) { return throughCracked(v, e, w.section_points); }, bs.history);
+      if (!eroded && !cracked) continue;
+      w.fractured[e] = 1;
       FractureEvent ev;
+      ev.through_crack = cracked;
       ev.time_s = t;
       ev.part = w.name;  // SSO-sized names ("rib12_right" is 11 chars): no allocation
       ev.rib = w.rib;
@@ -481,15 +521,16 @@ analysis::RibFractures FractureMonitor::fractures() const {
   analysis::RibFractures f;
   for (const Watched& w : parts_) {
     bool any = false;
-    for (const auto x : w.eroded) any |= x != 0;
+    for (const auto x : w.fractured) any |= x != 0;
     if (!any) continue;
     if (w.rib == 0) {
       f.sternum_fracture = true;
       continue;
     }
-    // Sites: runs of adjacent eroded elements in chain order.
-    std::vector<std::uint8_t> along(w.eroded.size(), 0);
-    for (std::size_t e = 0; e < w.eroded.size(); ++e) along[static_cast<std::size_t>(w.chain_order[e])] = w.eroded[e];
+    // Sites: runs of adjacent fractured elements in chain order.
+    std::vector<std::uint8_t> along(w.fractured.size(), 0);
+    for (std::size_t e = 0; e < w.fractured.size(); ++e)
+      along[static_cast<std::size_t>(w.chain_order[e])] = w.fractured[e];
     int sites = 0;
     for (std::size_t i = 0; i < along.size(); ++i)
       if (along[i] && (i == 0 || !along[i - 1])) ++sites;
@@ -532,10 +573,16 @@ Json FractureMonitor::summary(double stopped_at_s) const {
 Json FractureMonitor::summary() const {
   const analysis::RibFractures f = fractures();
   Json events = Json::array();
-  for (const FractureEvent& e : events_)
+  int eroded = 0, cracked = 0;
+  for (const FractureEvent& e : events_) {
+    (e.through_crack ? cracked : eroded) += 1;
     events.push_back({{"time_s", e.time_s}, {"part", e.part}, {"rib", e.rib}, {"side", e.side},
                       {"element", e.element}, {"element_id", e.element_id}, {"s_over_L", e.s_over_L},
-                      {"position_G_m", {e.position_G.x(), e.position_G.y(), e.position_G.z()}}});
+                      {"position_G_m", {e.position_G.x(), e.position_G.y(), e.position_G.z()}},
+                      {"kind", e.through_crack ? "through_cracked" : "eroded"}});
+  }
+  bool crack = false;
+  for (const Watched& w : parts_) crack |= w.crack_closure;
   Json list = Json::array();
   for (int side = 0; side < 2; ++side)
     for (int r = 0; r < 12; ++r)
@@ -552,14 +599,18 @@ Json FractureMonitor::summary() const {
           {"fracture_sites", f.totalFractures()},
           {"fractured_rib_list", list},
           {"rib_cage_ais", analysis::ribCageAis(f)},
-          {"eroded_elements", static_cast<int>(events_.size())},
+          {"eroded_elements", eroded},
+          {"through_cracked_elements", cracked},
+          {"fracture_rule", crack ? "crack_closure" : "erode"},
           {"watched_parts", watchedParts()},
           {"watched_elements", watchedElements()},
           {"events", events},
           {"definition",
-           "an event = a beam element of rib<N>_<side>, manubrium or sternum_body that eroded (material failure); "
-           "left/right[i] = fracture sites on rib i+1 = runs of adjacent eroded elements along the rib chain; "
-           "fractured_ribs counts a rib with >= 1 eroded element once; s_over_L = arc length from the rib head "
+           "an event = a beam element of rib<N>_<side>, manubrium or sternum_body that eroded (material failure) "
+           "or, with crack closure (rib_fracture=crack_closure: cracked points carry compression, nothing "
+           "erodes), that became through-cracked (all section points of one of its Gauss sections failed); "
+           "left/right[i] = fracture sites on rib i+1 = runs of adjacent fractured elements along the rib chain; "
+           "fractured_ribs counts a rib with >= 1 fractured element once; s_over_L = arc length from the rib head "
            "to the element midpoint / rib length at t = 0; AIS: thesis Table 2.6 (no hemo/pneumothorax model)"}};
 }
 

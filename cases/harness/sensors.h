@@ -223,6 +223,10 @@ struct FractureEvent {
   int element_id = -1;    ///< user element id
   double s_over_L = 0;    ///< element midpoint's arc length from the rib head over the rib length
   SensorVec3 position_G = SensorVec3::Zero();  ///< element midpoint at t = 0 [m]
+  /// false: the element eroded; true: it was through-cracked (a part with crack closure,
+  /// ElasticFailure::Params::crack_closure: all points of one of its Gauss sections failed; it
+  /// does not erode).
+  bool through_crack = false;
 };
 
 class FractureMonitor {
@@ -232,13 +236,20 @@ public:
   /// smaller x at t = 0 (the posterior end, body upright) is taken. X: positions at t = 0.
   FractureMonitor(const fe::Mesh& mesh, const std::vector<double>& X,
                   const std::map<std::string, int>& head_nodes = {});
-  /// Records the elements whose status became eroded since the last call. Allocation-free
-  /// (event storage reserved for every watched element).
+  /// Records the elements that fractured since the last call: whose status became eroded, and,
+  /// in a part whose material has crack closure (a cracked fibre carries compression, the
+  /// element never erodes: ElasticFailure::Params::crack_closure), that became THROUGH-CRACKED:
+  /// all section points of one of its two Gauss sections have failed (the section has no
+  /// tensile capacity left: the full-through fracture the eroding model counts, so the counts
+  /// stay comparable with the PMHS and thesis counts). The histories of such a part are scanned
+  /// only when its solver count of failed points (fe::BlockState::failedPoints) changed since
+  /// the last call. Allocation-free (event storage reserved for every watched element).
   void update(double t, const fe::State& state);
   const std::vector<FractureEvent>& events() const { return events_; }
   int watchedParts() const { return static_cast<int>(parts_.size()); }
   int watchedElements() const;
-  /// Per rib and side: fracture sites = runs of adjacent eroded elements along the rib chain.
+  /// Per rib and side: fracture sites = runs of adjacent fractured (eroded or through-cracked)
+  /// elements along the rib chain.
   analysis::RibFractures fractures() const;
   /// summary.json block: events, fractured ribs (a rib with ≥ 1 eroded element counts once)
   /// per side and their list, sites, sternum, AIS (thesis Table 2.6), and the definition.
@@ -274,7 +285,10 @@ private:
     std::vector<int> chain_order;  ///< element index in block → position along the chain
     std::vector<double> s_over_L;  ///< per element in block
     std::vector<SensorVec3> mid;   ///< per element midpoint at t = 0
-    std::vector<std::uint8_t> eroded;
+    std::vector<std::uint8_t> fractured;  ///< per element: eroded or through-cracked (an event)
+    bool crack_closure = false;  ///< the part's material keeps cracked points (no erosion)
+    int section_points = 0;      ///< points per Gauss section (the block has 2 per element)
+    int failed_seen = -1;        ///< BlockState::failedPoints at the last scan
     std::vector<double> len;       ///< per element reference length [m]
     std::vector<std::uint8_t> forward;  ///< per element: conn[0] is the chain's head side
     double arc = 0;                ///< chain length [m]

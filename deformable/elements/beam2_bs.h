@@ -29,7 +29,10 @@
 //   m₁ = Q_z1 e₃ + Q_y1 e₂ − Q_t e₁,   m₂ = Q_z2 e₃ + Q_y2 e₂ + Q_t e₁
 // (these balance: Σ m + Σ x × f = 0).
 // Failure: an element whose section points have all failed (the material's History::failed,
-// e.g. ElasticFailure or PiecewiseLinearPlasticity) erodes: full-through fracture.
+// e.g. ElasticFailure or PiecewiseLinearPlasticity) erodes: full-through fracture. With
+// ElasticFailure's crack closure (Params::crack_closure) a failed point carries compression
+// across its closed crack (σ_xx = E min(g, 0), elastic_failure.h) and the element does not
+// erode (deformable/solver.cpp; `allFailed` is still reported).
 // Material: rate-form (hypoelastic) materials; F is passed as the identity.
 //
 // Lumped mass (per node): m = ρ A L₀ / 2 translational and an isotropic rotary inertia
@@ -81,6 +84,23 @@ template <class M>
 inline bool pointFailed(const typename M::History& h) {
   if constexpr (HasFailedFlag<typename M::History>::value)
     return h.failed;
+  else
+    return false;
+}
+
+/// Materials with a crack-closure law for a failed fibre (ElasticFailure::crackFibreUpdate).
+template <class M>
+struct HasCrackClosure : std::false_type {};
+template <>
+struct HasCrackClosure<ElasticFailure> : std::true_type {};
+
+/// Whether a failed beam fibre of this material carries compression across its closed crack
+/// (then its element does not erode; deformable/solver.cpp). A branch on a Params flag, no
+/// virtual call.
+template <class M>
+inline bool crackClosure(const typename M::Params& p) {
+  if constexpr (HasCrackClosure<M>::value)
+    return p.crack_closure;
   else
     return false;
 }
@@ -149,6 +169,16 @@ template <class M>
 inline double uniaxialPointUpdate(const typename M::Params& p, typename M::History& h,
                                   Voigt6& stress, double exx, double gxy, double gxz, double dt) {
   using H = typename M::History;
+  if constexpr (HasCrackClosure<M>::value) {
+    // A failed fibre with crack closure (elastic_failure.h): σ_xx = E min(g, 0), no shear, no
+    // lateral stress (the constraint holds for any lateral rate: not iterated).
+    if (p.crack_closure && h.failed) {
+      const double s0 = stress[0];
+      stress = Voigt6{};
+      stress[0] = M::crackFibreUpdate(p, h, exx, dt);
+      return 0.5 * (s0 + stress[0]) * exx;
+    }
+  }
   PointKinematics k;
   k.F.setIdentity();
   k.J = 1.0;

@@ -16,6 +16,29 @@
 //              bent fibre).
 // Once σ₁ ≥ σ_f the point is failed for good: History::failed is set, its stress is zero from
 // then on, and the element kernel erodes the element (its strain energy goes to "eroded").
+//
+// Crack closure (Params::crack_closure, body key rib_fracture=crack_closure; BEAM section points
+// only, elements/beam2_bs.h uniaxialPointUpdate): a failed fibre carries COMPRESSION across its
+// closed crack and nothing in tension — unilateral contact of the two fracture surfaces. The
+// crack is taken across the fibre (its normal the beam axis: a rib breaks through its
+// cross-section in bending). Derivation, uniaxial fibre, strain ε = ∫ε̇_xx dt (log strain) from
+// the stress-free reference:
+//   at failure (ε = ε_f) the two pieces spring back to stress-free (brittle, the stored
+//   ½σ_f ε_f per unit volume is lost), so the whole strain is crack opening: w/ℓ = ε − ε_el with
+//   ε_el = 0 while open;
+//   the opening closes when w = 0, i.e. when ε returns to 0 — the strain at which the intact
+//   fibre would turn compressive; with the faces in contact the pieces carry ε_el = ε < 0.
+//   Hence, after failure,   σ_xx = E · min(ε, 0),   τ_xy = τ_xz = 0,
+//   ε tracked from the moment of failure as g = ε_el,xx(at failure) + ∫ε̇_xx dt, with
+//   ε_el,xx = (σ_xx − ν(σ_yy + σ_zz))/E of the stress at failure (σ_f/E in uniaxial tension;
+//   History::crack_strain). The faces are frictionless (no shear across the crack: a fully
+//   cracked section has no torsional stiffness). The failed fibre is hyperelastic,
+//   W(g) = ½ E min(g, 0)², σ = dW/dg: any strain cycle after failure does zero net work; the
+//   energy lost is the ½σ_f ε_f at fracture. No compressive failure (as the intact point). An
+//   element whose section points have all cracked does NOT erode (it still carries compression;
+//   deformable/solver.cpp); the fracture sensor counts a section through-cracked once all its
+//   points have failed (cases/harness FractureMonitor). Solids and shells of this material
+//   ignore the flag (a failed point carries nothing and the element erodes, as before).
 #pragma once
 
 #include <Eigen/Eigenvalues>
@@ -35,6 +58,10 @@ struct ElasticFailure {
     double failure_stress = 0.0;  ///< SIGF: quasi-static tensile failure stress [Pa]
     double cs_c = 0.0;            ///< Cowper–Symonds C [1/s]; 0 = no rate effect
     double cs_p = 1.0;            ///< Cowper–Symonds P [-]
+    /// Beam section points: after failure the fibre carries compression across its closed crack
+    /// (crackFibreUpdate) and its element does not erode; false: it carries nothing and erodes.
+    /// Set by models/thorax (rib_fracture=crack_closure), not a deck parameter.
+    bool crack_closure = false;
     double lambda() const { return youngs * poisson / ((1 + poisson) * (1 - 2 * poisson)); }
     double mu() const { return youngs / (2 * (1 + poisson)); }
     /// σ_f(ε̇) = SIGF (1 + (ε̇/C)^(1/P)) [Pa].
@@ -48,6 +75,9 @@ struct ElasticFailure {
     double strain_rate = 0.0;   ///< fracture-normal strain rate |n₁·D·n₁| at the last check [1/s]
     double failure_stress = 0.0;///< σ_f at the moment of failure [Pa] (0 until failed)
     bool failed = false;        ///< set once σ₁ ≥ σ_f; the element kernel erodes the element
+    /// Fibre strain g after failure [-] (crack closure: σ_xx = E min(g, 0)): the elastic
+    /// ε_xx = (σ_xx − ν(σ_yy + σ_zz))/E at failure, then + ∫ε̇_xx dt (crackFibreUpdate).
+    double crack_strain = 0.0;
   };
 
   static std::vector<ParameterSpec> parameters() {
@@ -101,12 +131,21 @@ struct ElasticFailure {
     if (s1 >= sf) {
       h.failed = true;
       h.failure_stress = sf;
+      h.crack_strain = (t[0] - p.poisson * (t[1] + t[2])) / p.youngs;  // ε_el,xx at failure
       h.stress = Voigt6{};
     }
     out = h.stress;
   }
 
-  /// Dilatational wave speed √((λ+2μ)/ρ) [m/s] (unchanged by failure: the element erodes).
+  /// Crack closure of a failed fibre (header comment; p.crack_closure, h.failed): advances the
+  /// fibre strain g by ε̇_xx dt and returns σ_xx = E min(g, 0) [Pa] (tension 0, compression E g).
+  static double crackFibreUpdate(const Params& p, History& h, double exx, double dt) {
+    h.crack_strain += dt * exx;
+    return h.crack_strain < 0.0 ? p.youngs * h.crack_strain : 0.0;
+  }
+
+  /// Dilatational wave speed √((λ+2μ)/ρ) [m/s] (unchanged by failure: the element erodes, or
+  /// with crack closure the closed crack is as stiff as the intact fibre, E).
   static double waveSpeed(const Params& p, const History&) {
     return std::sqrt((p.lambda() + 2 * p.mu()) / p.density);
   }

@@ -145,6 +145,7 @@ void buildThoraxSegment(BodyAssembly& a, const std::string& segment) {
   to.cartilage = o.cavity == "thesis" ? "thesis" : "literature";
   to.cartilageYoungs_Pa = o.cartilage_E_Pa;  // 0: the layout's value
   to.ribFailureStress = o.rib_failure_stress_Pa;
+  to.ribFracture = o.rib_fracture;
   to.sternocostal = o.sternocostal;
   to.wallElement = o.thoracic_wall_element;
   to.tissueDensity = o.cavity == "thesis" ? kThoracicTissueDensity : kMuscleDensity;

@@ -271,6 +271,11 @@ void checkBodyOptions(const BodyOptions& o, const std::string& key_prefix) {
     fail("cartilage_E_Pa", ">= 0 Pa (0 = the cavity layout's value)");
   if (!(o.rib_failure_stress_Pa >= 0) || !std::isfinite(o.rib_failure_stress_Pa))
     fail("rib_failure_stress_Pa", ">= 0 Pa (0 = no rib failure)");
+  if (o.rib_fracture != "erode" && o.rib_fracture != "crack_closure")
+    fail("rib_fracture", "erode or crack_closure, got `" + o.rib_fracture + "`");
+  if (o.rib_fracture == "crack_closure" && o.rib_material != "elastic_rate_failure")
+    fail("rib_fracture", "erode with rib_material `" + o.rib_material +
+                             "` (crack_closure is implemented for elastic_rate_failure only)");
   if (o.sternocostal != "compliant" && o.sternocostal != "rigid")
     fail("sternocostal", "compliant or rigid, got `" + o.sternocostal + "`");
   if (o.thoracic_wall_element != "one_point" && o.thoracic_wall_element != "selective")

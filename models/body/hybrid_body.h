@@ -98,6 +98,13 @@ struct BodyOptions {
   /// (the ribs stay elastic: a decomposition option, "fractures off"). The plasticity rib
   /// materials fail on plastic strain and ignore it.
   double rib_failure_stress_Pa = 124.2e6;
+  /// What a fractured rib or sternum section point carries (models/thorax
+  /// ThoraxOptions::ribFracture): "erode" (nothing; the element erodes once all its points have
+  /// failed: a full-through fracture, the default) | "crack_closure" (compression across the
+  /// closed crack, σ = E min(ε, 0), nothing in tension; the element does not erode:
+  /// deformable/materials/elastic_failure.h). elastic_rate_failure ribs only (InputError for the
+  /// plasticity rib materials); no effect with rib_failure_stress_Pa = 0.
+  std::string rib_fracture = "erode";
   /// Sternocostal joints of pairs 2–7 (models/thorax ThoraxOptions::sternocostal): "compliant"
   /// (near-pin, 1 N·m/rad ASSUMED) | "rigid" (the cartilage continuous into the sternum).
   std::string sternocostal = "compliant";

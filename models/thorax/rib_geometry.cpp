@@ -222,7 +222,13 @@ double ribFailureTotalStrain(double fail) {
 }
 
 fe::SolidMaterial ribBoneMaterial(const std::string& kind, double density, double youngs,
-                                  double failureStress, double plasticFailureStrain) {
+                                  double failureStress, double plasticFailureStrain,
+                                  const std::string& fracture) {
+  if (fracture != "erode" && fracture != "crack_closure")
+    throw InputError("rib fracture '" + fracture + "': expected erode or crack_closure");
+  if (fracture == "crack_closure" && kind == "plasticity")
+    throw InputError("rib fracture 'crack_closure': implemented for the elastic_rate_failure rib "
+                     "material only, not for '" + kind + "'");
   if (kind == "elastic" || (kind == "elastic_rate_failure" && !(failureStress > 0)))
     return fe::MaterialCardOf<fe::LinearElastic>{fe::LinearElastic::Params{density, youngs, 0.3}};
   if (kind == "elastic_rate_failure") {
@@ -231,6 +237,7 @@ fe::SolidMaterial ribBoneMaterial(const std::string& kind, double density, doubl
     p.youngs = youngs;
     p.poisson = 0.3;
     p.failure_stress = failureStress;
+    p.crack_closure = fracture == "crack_closure";
     return fe::MaterialCardOf<fe::ElasticFailure>{p};
   }
   if (kind == "plasticity") {

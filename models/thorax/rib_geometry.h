@@ -113,9 +113,14 @@ fe::BeamSection ribSection(int rib, bool solid = false, int nr = 2, int ntheta =
 ///    strain 2.7 % − 124.2 MPa / 13.9 GPa = 1.81 %; `youngs` and `failureStress` are ignored.
 ///    `plasticFailureStrain` ≥ 0 replaces the 1.81 % (FAIL, effective plastic strain [-]; 0 = no
 ///    failure), e.g. kKindigFailurePlasticStrain; < 0 (default): Kemper's 1.81 %.
+/// `fracture` (ThoraxOptions::ribFracture): "erode" (default) | "crack_closure" (the
+/// elastic_rate_failure card's ElasticFailure::Params::crack_closure: a fractured beam fibre
+/// carries compression across its closed crack, elastic_failure.h); "crack_closure" with
+/// "plasticity" is an InputError (not implemented), with "elastic" (no failure) it has no effect.
 /// Throws InputError for another name.
 fe::SolidMaterial ribBoneMaterial(const std::string& kind, double density, double youngs,
-                                  double failureStress, double plasticFailureStrain = -1.0);
+                                  double failureStress, double plasticFailureStrain = -1.0,
+                                  const std::string& fracture = "erode");
 
 /// Effective plastic strain at failure [-] of the rib model "plasticity_kindig_failure" (the
 /// "plasticity_kindig_section" rib, kKindigSectionScale, with FAIL replaced):

@@ -352,7 +352,8 @@ ThoraxMesh buildThorax(fe::MeshBuilder& mb, const Anatomy& an, const ThoraxOptio
   }
 
   // ---------------------------------------------------------------- materials and parts
-  const fe::SolidMaterial bone = ribBoneMaterial(o.ribMaterial, o.ribDensity, o.ribYoungs, o.ribFailureStress);
+  const fe::SolidMaterial bone =
+      ribBoneMaterial(o.ribMaterial, o.ribDensity, o.ribYoungs, o.ribFailureStress, -1.0, o.ribFracture);
   const int matBone = mb.addMaterial("thorax_bone", bone);
   // Ribs: the same bone unless a rib-only plastic failure strain is set (then a second card;
   // the sternum keeps `bone`).

@@ -81,6 +81,12 @@ struct ThoraxOptions {
   /// Tensile failure stress of ribs and sternum [Pa]: Kemper et al. 2005 (Stapp 49:199) mean
   /// ultimate stress of rib cortical coupons, 124.2 MPa (the thesis gives none); 0 = no failure.
   double ribFailureStress = 124.2e6;
+  /// ribMaterial "elastic_rate_failure": what a fractured rib or sternum section point carries:
+  /// "erode" (nothing; the element erodes when all its points have failed) | "crack_closure"
+  /// (compression across the closed crack, σ = E min(ε, 0); no erosion;
+  /// deformable/materials/elastic_failure.h). InputError for other values, and for
+  /// "crack_closure" with ribMaterial "plasticity".
+  std::string ribFracture = "erode";
   bool solidRibSections = false;      ///< true: solid ellipses instead of cortical shells
   /// > 0: uniform cortical thickness of every rib section [m] instead of ribSectionDims'
   /// ASSUMED table (sensitivity option; see ribSection and models/thorax/README.md).

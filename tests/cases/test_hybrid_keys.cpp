@@ -165,6 +165,29 @@ TYPED_TEST(CaseBodyKeys, AssumedStrainHourglassReachesTheBodyOptions) {
   }
 }
 
+// The rib fracture law key (models/body BodyOptions::rib_fracture; models/thorax ribBoneMaterial
+// sets ElasticFailure::Params::crack_closure): default erode; crack_closure reaches the body
+// options and summary.json; another value, or crack_closure with a plasticity rib material, is
+// an InputError naming the key and the values.
+TYPED_TEST(CaseBodyKeys, RibFractureKeyReachesTheBodyOptions) {
+  EXPECT_EQ(hybridBodyOptions(specFrom<TypeParam>({}), "standing", "").rib_fracture, "erode");
+  const TypeParam spec = specFrom<TypeParam>({"rib_fracture=crack_closure"});
+  EXPECT_EQ(hybridBodyOptions(spec, "standing", "").rib_fracture, "crack_closure");
+  EXPECT_EQ(hybridBodyKeysJson(spec)["rib_fracture"], "crack_closure");
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"rib_fracture=closure"},
+        std::vector<std::string>{"rib_fracture=crack_closure", "rib_material=plasticity_kindig_section"}}) {
+    try {
+      specFrom<TypeParam>(bad);
+      ADD_FAILURE() << bad.front() << ": no InputError";
+    } catch (const costa::InputError& e) {
+      const std::string w = e.what();
+      EXPECT_NE(w.find("rib_fracture"), std::string::npos) << w;
+      EXPECT_NE(w.find("erode"), std::string::npos) << w;
+    }
+  }
+}
+
 // The hybrid-case keys (not BodyOptions fields): energy_blowup_fraction / energy_jump_fraction
 // (inf turns a check off) and rib_profile_times_s (sorted) reach HybridCaseOptions; defaults
 // 0.1 / 0.01 / none; summary.json echoes them (inf as the string "inf").

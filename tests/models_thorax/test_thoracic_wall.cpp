@@ -212,6 +212,36 @@ TEST(Thorax, CartilageModulusAndRibFailureOptionsReachTheMaterials) {
   EXPECT_THROW(buildThorax(mb, a, o), InputError);
 }
 
+// ThoraxOptions::ribFracture (body key rib_fracture): "crack_closure" sets the bone card's
+// ElasticFailure::Params::crack_closure for every rib and the sternum (one card, thorax_bone);
+// the default "erode" leaves it off; another value, or "crack_closure" with the plasticity ribs,
+// is an InputError.
+TEST(Thorax, RibFractureOptionReachesTheRibAndSternumCard) {
+  const Anatomy a = male50Anatomy();
+  auto closure = [](const fe::Mesh& m, int part) {
+    const auto* c = std::get_if<fe::MaterialCardOf<fe::ElasticFailure>>(&m.materials[m.parts[part].material]);
+    return c ? (c->params.crack_closure ? 1 : 0) : -1;
+  };
+  for (const std::string law : {"erode", "crack_closure"}) {
+    ThoraxOptions o;
+    o.ribFracture = law;
+    fe::MeshBuilder mb;
+    const ThoraxMesh t = buildThorax(mb, a, o);
+    const fe::Mesh m = mb.build();
+    const int want = law == "crack_closure" ? 1 : 0;
+    for (const char* part : {"rib1_left", "rib6_right", "rib10_left", "sternum_body", "manubrium"})
+      EXPECT_EQ(closure(m, t.part(part)), want) << law << " " << part;
+  }
+  ThoraxOptions bad;
+  bad.ribFracture = "closure";
+  fe::MeshBuilder mb;
+  EXPECT_THROW(buildThorax(mb, a, bad), InputError);
+  bad.ribFracture = "crack_closure";
+  bad.ribMaterial = "plasticity";
+  fe::MeshBuilder mb2;
+  EXPECT_THROW(buildThorax(mb2, a, bad), InputError);
+}
+
 // The rib model "plasticity_kindig_failure" (models/body): ribMaterial "plasticity" with
 // ribPlasticFailureStrain = kKindigFailurePlasticStrain and ribErosionFraction =
 // kErodeOnFirstFailedPoint reaches every rib part (FAIL, erosion at the first failed point) and

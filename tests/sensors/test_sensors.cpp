@@ -336,10 +336,13 @@ TEST(Fractures, RibPartNames) {
 
 /// A beam part `name` of the fracture tests' rib bone (tests/common/cantilever_rib.h) and section
 /// `section`, added to `mb`; returns its index.
-int addRibPart(fe::MeshBuilder& mb, const std::string& name, const fe::BeamSection& section) {
+int addRibPart(fe::MeshBuilder& mb, const std::string& name, const fe::BeamSection& section,
+               bool crackClosure = false) {
   fe::Part p;
   p.name = name;
-  p.material = mb.addMaterial("rib", fe::MaterialCardOf<fe::ElasticFailure>{test_rib::ribBoneAt100MPa()});
+  fe::ElasticFailure::Params bone = test_rib::ribBoneAt100MPa();
+  bone.crack_closure = crackClosure;
+  p.material = mb.addMaterial("rib", fe::MaterialCardOf<fe::ElasticFailure>{bone});
   p.type = fe::ElementType::kBeam2;
   p.section = mb.addBeamSection(section);
   return mb.addPart(p);
@@ -348,16 +351,17 @@ int addRibPart(fe::MeshBuilder& mb, const std::string& name, const fe::BeamSecti
 /// The fracture tests' cantilever rib: the cantilever of tests/structural
 /// SectionFracturesThroughErodesAndEnergyBalances named as a rib ("rib5_right"), n = 10 beams
 /// over L = 0.2 m along x, clamped at its head (x = 0), its tip driven sideways (y, curve 0 → 2 over 1 ms) and
-/// along x (0 → 0.05), PrescribedMotion's default kind (velocity, m/s).
+/// along x (0 → 0.05), PrescribedMotion's default kind (velocity, m/s). `crackClosure`: the bone
+/// with ElasticFailure::Params::crack_closure (rib_fracture=crack_closure).
 struct CantileverRib {
   static constexpr int n = 10;
   static constexpr double L = 0.2;  // [m]
   std::vector<int> nodes;
   fe::Mesh mesh;
   fe::LoadCase lc;
-  CantileverRib() {
+  explicit CantileverRib(bool crackClosure = false) {
     fe::MeshBuilder mb;
-    const int part = addRibPart(mb, "rib5_right", fe::circularSection(0.005, 3, 8));
+    const int part = addRibPart(mb, "rib5_right", fe::circularSection(0.005, 3, 8), crackClosure);
     for (int i = 0; i <= n; ++i) nodes.push_back(mb.addNode(L * i / n, 0, 0));
     for (int i = 0; i < n; ++i)
       mb.addBeam(part, nodes[static_cast<std::size_t>(i)], nodes[static_cast<std::size_t>(i) + 1], {0, 1, 0});
@@ -408,6 +412,70 @@ TEST(Fractures, ARibThatErodesGivesOneEventWithItsRibSideAndPosition) {
   EXPECT_EQ(j["fractured_rib_list"][0].get<std::string>(), "rib5_right");
   EXPECT_EQ(j["rib_cage_ais"].get<int>(), 1);
   EXPECT_EQ(j["events"].size(), 1u);
+}
+
+// With crack closure (rib_fracture=crack_closure) nothing erodes: the monitor counts an element
+// THROUGH-CRACKED (all points of one of its Gauss sections failed) as the fracture. The cantilever
+// rib above with the crack-closure bone: its root element is the one that cracks through (the
+// same element the eroding rib loses), at the step a scan of its histories first finds a whole
+// Gauss section failed; one rib, one site, no element eroded. Driven sideways only (pure bending)
+// the compressed side never fails: tensile-side points fail but no section is through, and the
+// monitor counts nothing.
+TEST(Fractures, AThroughCrackedElementIsAFractureSiteWithCrackClosure) {
+  const CantileverRib rib(true);
+  const fe::Mesh& mesh = rib.mesh;
+  const int np = mesh.blocks[0].pointsPerElement / 2;  // points per Gauss section
+  auto firstThroughCracked = [&](const fe::State& s) {
+    const auto& h = std::get<std::vector<fe::ElasticFailure::History>>(s.blocks[0].history);
+    for (int e = 0; e < CantileverRib::n; ++e)
+      for (int g = 0; g < 2; ++g) {
+        int k = 0;
+        for (int i = 0; i < np; ++i) k += h[static_cast<std::size_t>((2 * e + g) * np + i)].failed ? 1 : 0;
+        if (k == np) return e;
+      }
+    return -1;
+  };
+  {
+    fe::ExplicitSolver solver(mesh, rib.lc);
+    fe::State s = solver.initialState();
+    FractureMonitor mon(mesh, mesh.X);
+    double t_scan = -1;
+    int e_scan = -1;
+    while (s.time < 0.03) {
+      solver.step(s);
+      mon.update(s.time, s);
+      if (t_scan < 0 && (e_scan = firstThroughCracked(s)) >= 0) t_scan = s.time;
+      if (t_scan >= 0) break;
+    }
+    ASSERT_GT(t_scan, 0) << "no Gauss section cracked through by 30 ms";
+    EXPECT_EQ(s.erodedCount, 0) << "crack closure: nothing erodes";
+    ASSERT_EQ(mon.events().size(), 1u);
+    const FractureEvent& e = mon.events().front();
+    EXPECT_TRUE(e.through_crack);
+    EXPECT_EQ(e.element, e_scan);
+    EXPECT_EQ(e.element, 0);
+    EXPECT_EQ(e.time_s, t_scan);
+    const Json j = mon.summary();
+    EXPECT_EQ(j["fractured_ribs"].get<int>(), 1);
+    EXPECT_EQ(j["right"][4].get<int>(), 1);
+    EXPECT_EQ(j["fracture_sites"].get<int>(), 1);
+    EXPECT_EQ(j["through_cracked_elements"].get<int>(), 1);
+    EXPECT_EQ(j["eroded_elements"].get<int>(), 0);
+    EXPECT_EQ(j["fracture_rule"].get<std::string>(), "crack_closure");
+    EXPECT_EQ(j["events"][0]["kind"].get<std::string>(), "through_cracked");
+  }
+  {
+    fe::LoadCase bend = rib.lc;
+    bend.prescribed.pop_back();  // no pull: the tip driven sideways only
+    fe::ExplicitSolver solver(mesh, bend);
+    fe::State s = solver.initialState();
+    FractureMonitor mon(mesh, mesh.X);
+    solver.run(s, 0.025, [&](const fe::State& st) { mon.update(st.time, st); });
+    EXPECT_GT(s.blocks[0].failedPoints, 0) << "tensile-side points should have failed";
+    EXPECT_EQ(firstThroughCracked(s), -1);
+    EXPECT_TRUE(mon.events().empty());
+    EXPECT_EQ(mon.summary()["fractured_ribs"].get<int>(), 0);
+  }
 }
 
 // Fracture ONSET without a scan (FractureMonitor::onsetReached reads the solver's per-block count
