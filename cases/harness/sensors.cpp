@@ -333,12 +333,12 @@ FractureMonitor::FractureMonitor(const fe::Mesh& mesh, const std::vector<double>
     w.mid.assign(static_cast<std::size_t>(ne), SensorVec3::Zero());
     w.fractured.assign(static_cast<std::size_t>(ne), 0);
     // Crack closure (a cracked point carries compression; the element does not erode): read
-    // from the part's material card (fe::beam2::crackClosure, false for every other material).
+    // from the part's material card (fe::crackClosure, false for every other material).
     const fe::Part& part = mesh.parts[static_cast<std::size_t>(blk.part)];
     w.crack_closure = std::visit(
         [](const auto& card) {
           using M = typename std::decay_t<decltype(card)>::Material;
-          return fe::beam2::crackClosure<M>(card.params);
+          return fe::crackClosure<M>(card.params);
         },
         mesh.materials[static_cast<std::size_t>(part.material)]);
     w.section_points = blk.pointsPerElement / 2;
