@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "deformable/elements/beam2_bs.h"
 #include "deformable/mesh.h"
 #include "deformable/solver.h"
 
@@ -26,6 +27,27 @@ inline std::vector<int> addBeamLine(MeshBuilder& mb, int part, std::array<double
   }
   for (int i = 0; i < n; ++i) mb.addBeam(part, nodes[i], nodes[i + 1], yAxis);
   return nodes;
+}
+
+/// One step of duration dt of one beam element from (0,0,0) to (L,0,0) (section y axis =
+/// global y) in its straight state, with nodal velocities v (6) and angular velocities w (6):
+/// the kernel's element result, and its nodal forces f (6) and moments m (6) added to f, m.
+/// `h` holds the 2 × (section points) histories before the step (updated).
+template <class M>
+ElementResult beamStepFromStraight(const typename M::Params& p, std::vector<typename M::History>& h,
+                                   const BeamSection& sec, double L, const double* v, const double* w,
+                                   double dt, double* f, double* m, bool& allFailed) {
+  std::vector<double> X = {0, 0, 0, L, 0, 0}, x(6), vv(v, v + 6);
+  for (int i = 0; i < 6; ++i) x[i] = X[i] + dt * v[i];
+  std::vector<Voigt6> s(2 * sec.size(), Voigt6{});
+  double frame[3] = {0, 1, 0};
+  const int nodes[2] = {0, 1};
+  SolidStepInputs in{};
+  in.X = X.data();
+  in.x = x.data();
+  in.v = vv.data();
+  in.dt = dt;
+  return beam2::force<M>(p, h.data(), s.data(), frame, nodes, L, sec, in, w, f, m, allFailed);
 }
 
 /// Sets node n's angular velocity ω [rad/s] after initialState and books its rotational kinetic

@@ -9,6 +9,7 @@
 
 #include "deformable/elements/beam2_bs.h"
 #include "deformable/materials/linear_elastic.h"
+#include "tests/structural/structural_util.h"
 
 namespace costa::fe {
 namespace {
@@ -26,22 +27,11 @@ struct OneStep {
 };
 
 OneStep stepOnce(const BeamSection& sec, double L, const double* v, const double* w, double dt) {
-  std::vector<double> X = {0, 0, 0, L, 0, 0}, x(6), vv(v, v + 6);
-  for (int i = 0; i < 6; ++i) x[i] = X[i] + dt * v[i];
   std::vector<LinearElastic::History> h(2 * sec.size());
-  std::vector<Voigt6> s(2 * sec.size(), Voigt6{});
-  double frame[3] = {0, 1, 0};
-  const int nodes[2] = {0, 1};
-  SolidStepInputs in{};
-  in.X = X.data();
-  in.x = x.data();
-  in.v = vv.data();
-  in.dt = dt;
   OneStep r;
   bool allFailed = false;
-  const ElementResult er = beam2::force<LinearElastic>(kSteel, h.data(), s.data(), frame, nodes, L,
-                                                       sec, in, w, r.f.data(), r.m.data(),
-                                                       allFailed);
+  const ElementResult er = test::beamStepFromStraight<LinearElastic>(kSteel, h, sec, L, v, w, dt, r.f.data(),
+                                                                     r.m.data(), allFailed);
   r.dtStable = er.stableDt;
   r.work = er.internalWork;
   r.failed = er.failed;

@@ -110,24 +110,13 @@ struct KernelStep {
 /// with crack strain g0 (`cracked`), or intact.
 KernelStep kernelStep(const BeamSection& sec, double L, const double* v, const double* w, double dt,
                       bool cracked, double g0 = 0.0) {
-  const ElasticFailure::Params p = crackingBone();
-  std::vector<double> X = {0, 0, 0, L, 0, 0}, x(6), vv(v, v + 6);
-  for (int i = 0; i < 6; ++i) x[i] = X[i] + dt * v[i];
   std::vector<ElasticFailure::History> h(2 * sec.size());
   for (auto& hh : h) {
     hh.failed = cracked;
     hh.crack_strain = g0;
   }
-  std::vector<Voigt6> s(2 * sec.size(), Voigt6{});
-  double frame[3] = {0, 1, 0};
-  const int nodes[2] = {0, 1};
-  SolidStepInputs in{};
-  in.X = X.data();
-  in.x = x.data();
-  in.v = vv.data();
-  in.dt = dt;
   KernelStep r;
-  beam2::force<ElasticFailure>(p, h.data(), s.data(), frame, nodes, L, sec, in, w, r.f, r.m, r.allFailed);
+  test::beamStepFromStraight<ElasticFailure>(crackingBone(), h, sec, L, v, w, dt, r.f, r.m, r.allFailed);
   return r;
 }
 
@@ -203,6 +192,16 @@ TEST(CrackClosure, CrackedSectionCarriesFullEaInCompressionAndNothingInTension) 
   EXPECT_EQ(open.f[3], 0.0);
 }
 
+/// Mesh builder with one beam part "bar" of `p` and section `sec`; returns the part index.
+int addBonePart(MeshBuilder& mb, const ElasticFailure::Params& p, const BeamSection& sec) {
+  Part part;
+  part.name = "bar";
+  part.material = mb.addMaterial("rib", MaterialCardOf<ElasticFailure>{p});
+  part.type = ElementType::kBeam2;
+  part.section = mb.addBeamSection(sec);
+  return mb.addPart(part);
+}
+
 // ---- dynamics: a Newton's-cradle bar ---------------------------------------------------------
 
 struct CradleOutcome {
@@ -218,13 +217,7 @@ CradleOutcome cradle(bool crackClosure, double t_end) {
   ElasticFailure::Params p = crackingBone();
   p.crack_closure = crackClosure;
   MeshBuilder mb;
-  const int mat = mb.addMaterial("rib", MaterialCardOf<ElasticFailure>{p});
-  Part part;
-  part.name = "bar";
-  part.material = mat;
-  part.type = ElementType::kBeam2;
-  part.section = mb.addBeamSection(circularSection(0.005, 3, 8));
-  const int pi = mb.addPart(part);
+  const int pi = addBonePart(mb, p, circularSection(0.005, 3, 8));
   const int n = 21;
   const std::vector<int> nodes = test::addBeamLine(mb, pi, {0, 0, 0}, {0.21, 0, 0}, n);
   const Mesh mesh = mb.build();
@@ -297,13 +290,7 @@ TEST(CrackClosure, CantileverCracksThroughWithoutErodingAndEnergyBalances) {
   // energy kept in the internal energy (dissipated, like plastic work).
   const BeamSection sec = circularSection(0.005, 3, 8);
   MeshBuilder mb;
-  const int mat = mb.addMaterial("beam", MaterialCardOf<ElasticFailure>{crackingBone()});
-  Part part;
-  part.name = "beam";
-  part.material = mat;
-  part.type = ElementType::kBeam2;
-  part.section = mb.addBeamSection(sec);
-  const int pi = mb.addPart(part);
+  const int pi = addBonePart(mb, crackingBone(), sec);
   const std::vector<int> nodes = test::addBeamLine(mb, pi, {0, 0, 0}, {0.2, 0, 0}, 10);
   const Mesh mesh = mb.build();
   ExplicitSolver solver(mesh, test_rib::clampedRootDrivenTip(nodes.front(), nodes.back()));
